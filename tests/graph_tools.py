@@ -15,9 +15,12 @@ from hexa_msgs_py.graph import Graph, load_graph, override
 __all__ = ["sim_graph", "start", "poses", "joints", "tracking_error", "wait_until"]
 
 
-def sim_graph(tmp_path: Path, drop=(), **parameters) -> Graph:
-    """The shipped sim graph with ``parameters`` ({node: {name: value}}) on top of its params file."""
-    return override(load_graph("sim"), tmp_path, parameters, drop)
+def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", **parameters) -> Graph:
+    """The shipped sim graph on ``backend`` with ``parameters`` ({node: {name: value}}) on top of its params file.
+
+    The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
+    """
+    return override(load_graph("sim", {"backend": backend}), tmp_path, parameters, drop)
 
 
 def start(graph: Graph, composed: bool = False) -> Launcher:

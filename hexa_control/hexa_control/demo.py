@@ -1,6 +1,8 @@
-"""``make demo``: the kinematics demonstration, then the sim graph tracking one helix period, with a report.
+"""``make demo``: the kinematics demonstration, the sim graph (PyBullet plant) tracking one helix period, then the
+plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), with a report.
 
-Writes report/helix_tracking.png and report/helix_tracking.csv and prints where they are.
+Writes report/helix_tracking.png and .csv, report/pybullet_plant.png and report/pybullet_robot.png (a rendering of
+the multibody), and prints the figures.
 """
 from __future__ import annotations
 
@@ -20,16 +22,20 @@ from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import load_graph, override
 from hexa_msgs_py.probe import Probe
 
-from .report import joint_series, plot_helix_tracking, pose_series, resample
+from . import plant_experiments as exp
+from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
 
 
-def run_helix(report_dir: Path, start_delay: float = 2.5) -> float:
-    """Launch the sim graph headless for one helix period; return the RMS plate error [m] after 1 s of motion."""
+def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]:
+    """Launch the sim graph headless for one helix period; return the RMS plate error [m] after 1 s of motion of
+    the FK of the encoders (what the controllers see) and of the simulator's true plate pose.
+    """
     graph = load_graph("sim")
     traj = yaml.safe_load(graph.params_file.read_text())["hexa_trajectory"]["ros__parameters"]
     traj.update(turns=1.0, start_delay=start_delay)
     probe = Probe({names.PLATE_POSE: PoseStamped, names.POSE_DESIRED: PoseStamped,
-                   names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState})
+                   names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState,
+                   names.TRUE_PLATE_POSE: PoseStamped})
     with tempfile.TemporaryDirectory() as tmp:
         launcher = Launcher(override(graph, Path(tmp), {"hexa_trajectory": traj}), echo=lambda line: None)
         print("launching the sim graph (plant, kinematics, 6 PIDs, trajectory) ...", flush=True)
@@ -41,20 +47,62 @@ def run_helix(report_dir: Path, start_delay: float = 2.5) -> float:
     probe.close()
     t_des, des = pose_series(probe.take(names.POSE_DESIRED))
     t_pose, pose = pose_series(probe.take(names.PLATE_POSE))
+    t_true, true = pose_series(probe.take(names.TRUE_PLATE_POSE))
     t_js, js = joint_series(probe.take(names.JOINT_STATES))
     t_ref, ref = joint_series(probe.take(names.JOINT_REFERENCE))
     t0 = t_des[0]
     keep = t_pose >= t0
     joint_err = resample(t_js, t_ref, ref) - js
     keep_js = t_js >= t_ref[0]
+    keep_true = t_true >= t0
     plot_helix_tracking(report_dir / "helix_tracking.png", t_pose[keep] - t0, pose[keep], t_des - t0, des,
-                        t_js[keep_js] - t0, joint_err[keep_js])
+                        t_js[keep_js] - t0, joint_err[keep_js], t_true[keep_true] - t0, true[keep_true])
     ref_pose = resample(t_pose, t_des, des[:, :3])
     err = np.linalg.norm(pose[:, :3] - ref_pose, axis=1)
-    moving = (t_pose >= t0 + start_delay + 1.0) & (t_pose <= t_des[-1])
     np.savetxt(report_dir / "helix_tracking.csv", np.column_stack([t_pose - t0, pose, ref_pose, err]),
                delimiter=",", header="t_s,x,y,z,alpha,beta,gamma,x_d,y_d,z_d,error_m", comments="")
-    return float(np.sqrt(np.mean(err[moving] ** 2)))
+    true_err = np.linalg.norm(true[:, :3] - resample(t_true, t_des, des[:, :3]), axis=1)
+
+    def rms(t, e):
+        moving = (t >= t0 + start_delay + 1.0) & (t <= t_des[-1])
+        return float(np.sqrt(np.mean(e[moving] ** 2)))
+
+    return rms(t_pose, err), rms(t_true, true_err)
+
+
+def run_plant_experiments(report_dir: Path) -> None:
+    """The PyBullet plant in-process: F/T before and after a tare, contact stiffness, stopped-motor drift."""
+    from hexa_kinematics import HexaKinematics
+    from hexa_sim.environment import Environment
+    from hexa_sim.plant import HexaPlant, PlantConfig
+
+    kin = HexaKinematics()
+    with HexaPlant(PlantConfig(ft_bias=(0.3, -0.2, 0.8, 0.01, -0.005, 0.002))) as plant:
+        refs = np.tile(plant.home_angles, (1000, 1))
+        reading = np.array(exp.track(plant, refs, np.zeros_like(refs), every=lambda k: plant.ft_reading()))
+        weight = exp.tool_weight(plant.geometry)
+        before = reading[500:].mean(axis=0)
+        plant.tare()
+        after = np.array(exp.track(plant, refs, np.zeros_like(refs), every=lambda k: plant.ft_reading()))
+        ft_trace = np.vstack([reading, after])
+    print(f"F/T at rest, bias (0.3, -0.2, 0.8) N: Fz {before[2]:.3f} N = bias + tool weight -{weight:.3f} N; "
+          f"after the tare: mean |F| {np.abs(after[:, :3].mean(axis=0)).max():.4f} N")
+    contacts = {}
+    for k in (2000.0, 5000.0, 20000.0):
+        points = exp.measure_contact(Environment(kind="flat", height=-0.336, stiffness=k, damping=50.0),
+                                     depths=(0.002, 0.003, 0.004, 0.005), kinematics=kin)
+        contacts[k] = points
+        print(f"flat obstacle, asked {k:.0f} N/m: measured " +
+              ", ".join(f"{p.stiffness:.0f}" for p in points) + " N/m (force / penetration at 2-5 mm)")
+    on = exp.settle_stop_drift(PlantConfig(ft_noise_scale=0.0), kinematics=kin)
+    off = exp.settle_stop_drift(PlantConfig(ft_noise_scale=0.0, gravity=False, backlash=0.0, friction_torque=0.0),
+                                kinematics=kin)
+    print(f"motor 3 stopped at its target (normal PID): drifts {on.max_drift_counts:.1f} encoder counts with "
+          f"gravity, backlash, friction and coupling; {off.max_drift_counts:.1f} with them off")
+    plot_plant_experiments(report_dir / "pybullet_plant.png", ft_trace, 1e-3, len(reading), weight, contacts,
+                           {"disturbances on": on, "disturbances off": off})
+    with HexaPlant(PlantConfig(visual=True, environment=Environment(kind="flat"))) as plant:
+        save_image(report_dir / "pybullet_robot.png", plant.render(640, 480))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -63,9 +111,14 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     kinematics_demo.main()
     print()
-    rms = run_helix(args.report)
-    print(f"helix tracked through the node graph: RMS plate error {rms * 1e3:.3f} mm (after the first second)")
-    print(f"report: {(args.report / 'helix_tracking.png').resolve()}")
+    rms, rms_true = run_helix(args.report)
+    print(f"helix tracked through the node graph on the PyBullet plant: RMS plate error {rms * 1e3:.3f} mm by the "
+          f"encoders' FK, {rms_true * 1e3:.3f} mm true (after the first second)")
+    print()
+    print("the PyBullet plant's experiments, in-process ...", flush=True)
+    run_plant_experiments(args.report)
+    for name in ("helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png"):
+        print(f"report: {(args.report / name).resolve()}")
 
 
 if __name__ == "__main__":

@@ -84,6 +84,9 @@ inertia:
     mass: 0.080
     com_along_arm: 0.050              # from C_i along the arm [m]
     inertia_diag: [1.0e-5, 7.0e-5, 7.0e-5]   # about (arm axis, two transverse) [kg m^2]
+  universal_cross:                    # the cross of each universal joint (between its two axes)
+    mass: 0.005
+    inertia_diag: [2.0e-7, 2.0e-7, 2.0e-7]
   rod:                                # carbon tube d = 8 mm, with both joint ends
     mass: 0.030
     inertia_diag: [2.4e-7, 1.6e-4, 1.6e-4]   # about (rod axis, two transverse)
@@ -92,9 +95,10 @@ inertia:
     com: [0.0, 0.0, 0.0]              # in {P}
     inertia_diag: [1.6e-4, 1.6e-4, 3.2e-4]
   ft_sensor:                          # OnRobot HEX-E under the plate; its mass is in ft_sensor.yaml
-    offset: [0.0, 0.0, -0.025]        # sensor frame origin in {P} [m]
+    offset: [0.0, 0.0, -0.025]        # sensor frame origin (its measuring face) in {P} [m]
+    inertia_diag: [1.8e-4, 1.8e-4, 2.2e-4]   # cylinder d 71 mm, h 50 mm of the sensor's mass [kg m^2]
   tool:                               # contact probe below the sensor
     mass: 0.050
     inertia_diag: [2.0e-6, 2.0e-6, 2.0e-6]
-    offset: [0.0, 0.0, -0.075]        # tool tip in {P} [m]
-    radius: 0.010
+    offset: [0.0, 0.0, -0.075]        # centre of the tool's spherical tip in {P} [m]
+    radius: 0.010                     # of the spherical tip [m]; the lowest point is offset - radius

@@ -8,6 +8,19 @@ rated:
   torque: 1.7652                # 18 kgf cm [N m]
   speed: 12.4617                # 119 rpm [rad/s]
 gear_ratio: 0.02040816326530612 # 1/49 (output/motor)
+# Physical DC motor of eqs. (20)-(23) with L neglected, all at the gearbox output:
+#   J theta'' + B theta' = Kt i - tau_load,  V = R i + Kb theta',  Kt = Kb = K (SI units).
+# Table 1 fixes two combinations, a = (B + K^2/R)/J and c = K/(R J); R and the share of a that is mechanical
+# friction are OUR CHOICE (the paper gives neither). hexa_description.motors derives J, K, B per motor, so the
+# unloaded motor reproduces that motor's (a, b, c) exactly; Table 1's small b is kept as a weak spring b J theta.
+dc_motor:
+  resistance: 2.0               # armature resistance R [ohm] (12 V stall current 6 A)
+  viscous_share: 0.1            # B / (a J): share of the damping that is viscous friction, the rest back-EMF
+gearbox:
+  backlash: 0.0087              # total play between motor and arm [rad] (0.5 deg), OUR CHOICE
+  friction_torque: 0.20         # Coulomb friction at the output [N m] (11 % of rated), OUR CHOICE: just above the
+                                # static gravity load of an arm at home (0.19 N m, measured in hexa_sim), so a
+                                # stopped motor holds at rest but slides when the other arms move (Section III.B)
 encoder_resolution: 0.006405358 # 0.367 deg [rad] at the output shaft
 motors:
   - {name: motor_1, a: 34.92, b: 0.07, c: 37.69, kp: 14.5345, ki: 0.6045, kd: 0.5012}

@@ -66,12 +66,14 @@ class BodyInertia:
 class Inertia:
     arm: BodyInertia
     arm_com: float              # centre of mass distance from C_i along the arm [m]
+    universal_cross: BodyInertia  # the cross between the universal joint's two axes
     rod: BodyInertia
     plate: BodyInertia
     plate_com: np.ndarray       # in {P} [m]
     ft_sensor_offset: np.ndarray  # sensor frame origin in {P} [m]
+    ft_sensor_inertia: np.ndarray  # about the sensor's centre of mass [kg m^2]; its mass is in ft_sensor.yaml
     tool: BodyInertia           # the contact probe
-    tool_offset: np.ndarray     # tool tip in {P} [m]
+    tool_offset: np.ndarray     # centre of the spherical tool tip in {P} [m]
     tool_radius: float          # [m]
 
 
@@ -168,9 +170,11 @@ def _parse(doc: Reader) -> Geometry:
         characteristic_length=sing_r.positive("characteristic_length"))
     inr = doc.sub("inertia")
     arm_r, plate_r, tool_r = inr.sub("arm"), inr.sub("plate"), inr.sub("tool")
-    inertia = Inertia(arm=_body(arm_r), arm_com=arm_r.positive("com_along_arm"), rod=_body(inr.sub("rod")),
+    ft_r = inr.sub("ft_sensor")
+    inertia = Inertia(arm=_body(arm_r), arm_com=arm_r.positive("com_along_arm"),
+                      universal_cross=_body(inr.sub("universal_cross")), rod=_body(inr.sub("rod")),
                       plate=_body(plate_r), plate_com=plate_r.vector("com", 3),
-                      ft_sensor_offset=inr.sub("ft_sensor").vector("offset", 3),
+                      ft_sensor_offset=ft_r.vector("offset", 3), ft_sensor_inertia=ft_r.vector("inertia_diag", 3, 0.0),
                       tool=_body(tool_r), tool_offset=tool_r.vector("offset", 3),
                       tool_radius=tool_r.positive("radius"))
     return Geometry(chains=tuple(chains), home_pose=home, limits=limits, rods=rods, workspace_box=box,

@@ -12,7 +12,29 @@ from ._validate import DescriptionError, Reader
 from .geometry import N_CHAINS
 from .paths import config_dir
 
-__all__ = ["MotorModel", "PidGains", "Motor", "MotorRatings", "Motors", "load_motors"]
+__all__ = ["DcConstants", "DcMotorChoice", "Gearbox", "MotorModel", "PidGains", "Motor", "MotorRatings", "Motors",
+           "load_motors"]
+
+
+@dataclass(frozen=True)
+class DcConstants:
+    """Physical constants of one geared DC motor at the gearbox output (eqs. 20-23 with L = 0), SI units.
+
+    J theta'' + B theta' + k theta = K i - tau_load and V = R i + K theta'. ``inertia`` J [kg m^2] is the rotor's
+    inertia reflected to the output, ``torque_constant`` K [N m/A] = back-EMF constant [V s/rad], ``damping``
+    B [N m s/rad], ``spring`` k [N m/rad] (Table 1's b times J), ``resistance`` R [ohm].
+    """
+
+    inertia: float
+    torque_constant: float
+    damping: float
+    spring: float
+    resistance: float
+
+    def model(self) -> "MotorModel":
+        """The (a, b, c) of eq. (24) these constants give for the unloaded motor."""
+        j, k, r = self.inertia, self.torque_constant, self.resistance
+        return MotorModel(a=(self.damping + k * k / r) / j, b=self.spring / j, c=k / (r * j))
 
 
 @dataclass(frozen=True)
@@ -22,6 +44,32 @@ class MotorModel:
     a: float
     b: float
     c: float
+
+    def dc_constants(self, resistance: float, viscous_share: float) -> DcConstants:
+        """The physical motor that reproduces this model, given R [ohm] and the share of a due to friction.
+
+        From a = (B + K^2/R)/J and c = K/(R J): K = (1 - share) a / c, J = K / (R c), B = share a J, k = b J.
+        """
+        if not resistance > 0 or not 0.0 <= viscous_share < 1.0:
+            raise ValueError(f"need resistance > 0 and 0 <= viscous_share < 1, got {resistance}, {viscous_share}")
+        k = (1.0 - viscous_share) * self.a / self.c
+        j = k / (resistance * self.c)
+        return DcConstants(inertia=j, torque_constant=k, damping=viscous_share * self.a * j, spring=self.b * j,
+                           resistance=resistance)
+
+
+@dataclass(frozen=True)
+class DcMotorChoice:
+    """The two constants Table 1 leaves open: armature resistance [ohm] and the viscous share of a."""
+
+    resistance: float
+    viscous_share: float
+
+
+@dataclass(frozen=True)
+class Gearbox:
+    backlash: float         # total play between motor and arm [rad]
+    friction_torque: float  # Coulomb friction at the output [N m]
 
 
 @dataclass(frozen=True)
@@ -52,6 +100,12 @@ class Motors:
     rated: MotorRatings
     gear_ratio: float          # output / motor speed
     encoder_resolution: float  # [rad] at the output shaft
+    dc_motor: DcMotorChoice
+    gearbox: Gearbox
+
+    def dc_constants(self) -> tuple[DcConstants, ...]:
+        """Per motor, the physical constants that reproduce its Table 1 model (see :meth:`MotorModel.dc_constants`)."""
+        return tuple(m.model.dc_constants(self.dc_motor.resistance, self.dc_motor.viscous_share) for m in self.motors)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -72,8 +126,13 @@ def load_motors(path: str | Path | None = None) -> Motors:
         raise DescriptionError(f"{doc.where}.motors: names must be {list(expected)} in order, "
                                f"got {[m.name for m in motors]}")
     rated = doc.sub("rated")
+    dc, gear = doc.sub("dc_motor"), doc.sub("gearbox")
     return Motors(motors=tuple(motors),
                   rated=MotorRatings(voltage=rated.positive("voltage"), current=rated.positive("current"),
                                      torque=rated.positive("torque"), speed=rated.positive("speed")),
                   gear_ratio=doc.number("gear_ratio", 0.0, 1.0, low_open=True),
-                  encoder_resolution=doc.number("encoder_resolution", 0.0, 0.1, low_open=True))
+                  encoder_resolution=doc.number("encoder_resolution", 0.0, 0.1, low_open=True),
+                  dc_motor=DcMotorChoice(resistance=dc.number("resistance", 0.0, 1000.0, low_open=True),
+                                         viscous_share=dc.number("viscous_share", 0.0, 0.99)),
+                  gearbox=Gearbox(backlash=gear.number("backlash", 0.0, 0.2),
+                                  friction_torque=gear.number("friction_torque", 0.0, 10.0)))

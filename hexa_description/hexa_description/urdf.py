@@ -1,7 +1,9 @@
 """Generate the robot's URDF from geometry.yaml (``python -m hexa_description.urdf`` rewrites urdf/hexa.urdf).
 
 URDF describes trees, so the file holds six serial chains base -> arm_i (motor_i, revolute) -> fork_i and
-rod_i (universal joint as two revolutes), and the plate on a floating joint at the home pose. The six loop
+rod_i (universal joint as two revolutes: the first parallel to the motor axis, the second about the fork's x; at
+zero angles the rod hangs along the arm frame's -z, far from the joint's lock), and the plate on a floating
+joint at the home pose. hexa_sim.plant builds its multibody with the same joint layout. The six loop
 closures (rod end = plate joint A_i) are listed as ``<hexa:loop_closure>`` elements that URDF parsers skip
 and closed-chain-aware viewers or simulators read. A test keeps the file in sync with the geometry.
 """
@@ -59,7 +61,7 @@ def generate_urdf(geometry: Geometry, motors: Motors) -> str:
                 f'  <link name="fork_{i}"/>',
                 f'  <joint name="universal_{i}_a" type="revolute">',
                 f'    <parent link="arm_{i}"/>', f'    <child link="fork_{i}"/>',
-                f'    <origin xyz="{ch.arm_length:.9g} 0 0" rpy="0 0 0"/>', '    <axis xyz="0 0 1"/>',
+                f'    <origin xyz="{ch.arm_length:.9g} 0 0" rpy="0 0 0"/>', '    <axis xyz="0 1 0"/>',
                 f'    <limit lower="{-u_half:.9g}" upper="{u_half:.9g}" effort="0" velocity="100"/>',
                 '  </joint>',
                 f'  <link name="rod_{i}">',
@@ -70,7 +72,7 @@ def generate_urdf(geometry: Geometry, motors: Motors) -> str:
                 '  </link>',
                 f'  <joint name="universal_{i}_b" type="revolute">',
                 f'    <parent link="fork_{i}"/>', f'    <child link="rod_{i}"/>',
-                '    <origin xyz="0 0 0" rpy="0 0 0"/>', '    <axis xyz="0 1 0"/>',
+                f'    <origin xyz="0 0 0" rpy="0 {math.pi / 2:.9g} 0"/>', '    <axis xyz="0 0 1"/>',
                 f'    <limit lower="{-u_half:.9g}" upper="{u_half:.9g}" effort="0" velocity="100"/>',
                 '  </joint>']
     home = np.asarray(g.home_pose)

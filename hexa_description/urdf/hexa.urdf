@@ -22,7 +22,7 @@
     <parent link="arm_1"/>
     <child link="fork_1"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_1">
@@ -36,8 +36,8 @@
   <joint name="universal_1_b" type="revolute">
     <parent link="fork_1"/>
     <child link="rod_1"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="arm_2">
@@ -60,7 +60,7 @@
     <parent link="arm_2"/>
     <child link="fork_2"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_2">
@@ -74,8 +74,8 @@
   <joint name="universal_2_b" type="revolute">
     <parent link="fork_2"/>
     <child link="rod_2"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="arm_3">
@@ -98,7 +98,7 @@
     <parent link="arm_3"/>
     <child link="fork_3"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_3">
@@ -112,8 +112,8 @@
   <joint name="universal_3_b" type="revolute">
     <parent link="fork_3"/>
     <child link="rod_3"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="arm_4">
@@ -136,7 +136,7 @@
     <parent link="arm_4"/>
     <child link="fork_4"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_4">
@@ -150,8 +150,8 @@
   <joint name="universal_4_b" type="revolute">
     <parent link="fork_4"/>
     <child link="rod_4"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="arm_5">
@@ -174,7 +174,7 @@
     <parent link="arm_5"/>
     <child link="fork_5"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_5">
@@ -188,8 +188,8 @@
   <joint name="universal_5_b" type="revolute">
     <parent link="fork_5"/>
     <child link="rod_5"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="arm_6">
@@ -212,7 +212,7 @@
     <parent link="arm_6"/>
     <child link="fork_6"/>
     <origin xyz="0.1 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
+    <axis xyz="0 1 0"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="rod_6">
@@ -226,8 +226,8 @@
   <joint name="universal_6_b" type="revolute">
     <parent link="fork_6"/>
     <child link="rod_6"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 1.57079633 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-1.39579633" upper="1.39579633" effort="0" velocity="100"/>
   </joint>
   <link name="plate">

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 __all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
            "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BASE_FRAME", "PLATE_FRAME",
-           "FT_FRAME",
+           "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
            "motor_command"]
 
 N_MOTORS = 6
@@ -19,6 +19,12 @@ PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK 
 DIAGNOSTICS = "/diagnostics"               # diagnostic_msgs/DiagnosticArray
 CLOCK = "/clock"                           # rosgraph_msgs/Clock, when the plant publishes simulated time
 APPLIED_VOLTAGE = "/hexa_plant/applied_voltage"  # sensor_msgs/JointState, effort = voltage applied [V]
+# Simulator ground truth, for evaluation only (no controller may subscribe): the true plate pose (frame base_link)
+# and the force the environment exerts on the tool ({O}, N; the point of contact is the tool's tip).
+TRUE_PLATE_POSE = "/hexa_plant/ground_truth/plate_pose"        # geometry_msgs/PoseStamped
+TRUE_CONTACT_FORCE = "/hexa_plant/ground_truth/contact_force"  # geometry_msgs/Vector3Stamped
+ZERO_FT_SERVICE = "/hexa_plant/zero_ft_sensor"  # std_srvs/Trigger: tare the F/T sensor ("SET ZERO POINT")
+RESET_SERVICE = "/hexa_plant/reset"             # std_srvs/Trigger: the robot back to home, at rest
 
 BASE_FRAME = "base_link"   # {O}
 PLATE_FRAME = "plate"      # {P}

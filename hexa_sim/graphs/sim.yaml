@@ -1,7 +1,7 @@
 # The simulated Hexa: plant + kinematics + six motor PIDs + trajectory (hexa launch sim).
 # Until the hybrid supervisor exists, the trajectory's ~/reference is remapped to /plate/pose_reference.
 arguments:
-  backend: motor_model
+  backend: pybullet      # motor_model: six independent motors of eq. (24), no contact (fast tests)
 params_file: sim_params.yaml
 nodes:
   - {package: hexa_sim, executable: plant_node, name: hexa_plant, parameters: {backend: $(arg backend)}}

@@ -1,0 +1,136 @@
+"""The sim graph on the PyBullet plant over real DDS: F/T sensor and its tare service, ground truth, contact with
+an unknown surface, the reset service, and the helix (issue: PyBullet plant).
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
+from graph_tools import joints, poses, sim_graph, start, tracking_error, wait_until
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from hexa_description import load_geometry
+from hexa_kinematics import HexaKinematics
+from hexa_msgs_py import names, qos
+from hexa_msgs_py.convert import msg_to_wrench, pose_to_msg
+from hexa_msgs_py.probe import Probe
+
+pytestmark = [pytest.mark.slow, pytest.mark.graph]
+
+GEOMETRY = load_geometry()
+TOOL_WEIGHT = GEOMETRY.inertia.tool.mass * 9.81
+
+
+@pytest.fixture
+def observer():
+    obs = Probe({names.PLATE_POSE: PoseStamped, names.POSE_DESIRED: PoseStamped, names.JOINT_STATES: JointState,
+                 names.FT_WRENCH: WrenchStamped, names.TRUE_PLATE_POSE: PoseStamped,
+                 names.TRUE_CONTACT_FORCE: Vector3Stamped, names.DIAGNOSTICS: DiagnosticArray})
+    yield obs
+    obs.close()
+
+
+def call(observer: Probe, service: str, timeout: float = 10.0) -> Trigger.Response:
+    client = observer.node.create_client(Trigger, service)
+    try:
+        assert client.wait_for_service(timeout_sec=timeout), f"{service} not offered"
+        future = client.call_async(Trigger.Request())
+        assert wait_until(future.done, timeout) is not None, f"{service} did not answer"
+        return future.result()
+    finally:
+        observer.node.destroy_client(client)
+
+
+def wrenches(observer: Probe, seconds: float) -> np.ndarray:
+    """The F/T readings received in the next ``seconds``."""
+    t_from = time.monotonic()
+    time.sleep(seconds)
+    msgs = [m for t, m in observer.take(names.FT_WRENCH) if t >= t_from]
+    assert msgs and all(m.header.frame_id == names.FT_FRAME for m in msgs)
+    return np.array([msg_to_wrench(m) for m in msgs])
+
+
+def closure_mm(observer: Probe, t_from: float) -> np.ndarray:
+    """The plant's per-second peak closure errors [mm] reported since ``t_from`` (monotonic receive time)."""
+    values = [float(v.value) for t, d in observer.take(names.DIAGNOSTICS) if t >= t_from for s in d.status
+              if s.name.endswith("hexa_plant") for v in s.values if v.key == "closure_error_mm"]
+    assert values, "the plant reports its closure error in the diagnostics"
+    return np.array(values)
+
+
+def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
+    """At rest before the helix: the F/T reads the tool's weight, and after the zero service ~0. Then one helix
+    turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm.
+    """
+    graph = sim_graph(tmp_path, backend="pybullet", hexa_trajectory={"start_delay": 6.0})
+    launcher = start(graph)
+    try:
+        for topic, count in ((names.FT_WRENCH, 50), (names.POSE_DESIRED, 1), (names.TRUE_PLATE_POSE, 1)):
+            assert observer.wait_for(topic, count, timeout=40), f"{topic}\n" + "\n".join(launcher.lines[-30:])
+        time.sleep(1.5)  # the PIDs pull the arms from where they rested (half the backlash) onto the start pose
+        at_rest = wrenches(observer, 1.0).mean(axis=0)
+        np.testing.assert_allclose(at_rest, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
+        reply = call(observer, names.ZERO_FT_SERVICE)
+        assert reply.success, reply.message
+        np.testing.assert_allclose(wrenches(observer, 1.0).mean(axis=0), 0.0, atol=0.03)
+        # ground truth vs FK of the encoders at rest: within the encoder's and the backlash's resolution
+        truth = poses(observer.take(names.TRUE_PLATE_POSE))[1][-20:, :3].mean(axis=0)
+        fk = poses(observer.take(names.PLATE_POSE))[1][-20:, :3].mean(axis=0)
+        assert np.linalg.norm(truth - fk) < 1.5e-3
+        t_helix = time.monotonic()
+        time.sleep(6.0 - 4.0 + 9.5)  # the rest of start_delay, then the turn (8 s) and its ramps
+        desired = observer.take(names.POSE_DESIRED)
+        td, pd = poses(desired)
+        t0 = td[np.argmax(np.linalg.norm(pd - pd[0], axis=1) > 1e-6)]  # the helix leaves its start pose
+        err = tracking_error(observer.take(names.TRUE_PLATE_POSE), desired, t0 + 1.0, t0 + 9.0)
+        rms = float(np.sqrt(np.mean(err ** 2)))
+        assert len(err) > 0.8 * 200.0 * 8.0
+        # 1.0-1.3 mm in the library (tests/test_plant.py's loop); over DDS 1.3-1.7 mm, this VM's process stalls
+        assert rms <= 3e-3, f"true plate RMS error {rms * 1e3:.3f} mm on the helix"
+        # in process the helix keeps it below 0.01 mm (tests/test_plant.py); over DDS, when this VM stalls a PID
+        # process, its loop can burst into an oscillation whose backlash impacts reach ~0.08 mm for a moment
+        closure = closure_mm(observer, t_helix)
+        assert np.median(closure) <= 0.05 and closure.max() < 0.25, closure
+        assert observer.take(names.TRUE_CONTACT_FORCE), "the ground-truth contact force is published"
+    finally:
+        codes = launcher.stop()
+    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+
+
+def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
+    """A flat obstacle 2 mm below the tool: a pose reference 5 mm down presses it; the F/T sensor reads the
+    contact force the ground truth reports; the reset service brings the robot home.
+    """
+    kin = HexaKinematics()
+    graph = sim_graph(tmp_path, drop=("hexa_trajectory",), backend="pybullet",
+                      hexa_plant={"environment": "flat", "surface_height": -0.337, "ft_noise_scale": 0.0})
+    launcher = start(graph)
+    pub = observer.node.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
+    try:
+        assert observer.wait_for(names.JOINT_STATES, 50, timeout=40), "\n".join(launcher.lines[-30:])
+        home_js = joints(observer.take(names.JOINT_STATES))[1][-1]
+        target = np.array(GEOMETRY.home_pose) + [0.0, 0.0, -0.005, 0.0, 0.0, 0.0]
+        for _ in range(60):
+            pub.publish(pose_to_msg(target, observer.node.get_clock().now().to_msg()))
+            time.sleep(0.05)
+        force = np.array([[m.vector.x, m.vector.y, m.vector.z]
+                          for _, m in observer.take(names.TRUE_CONTACT_FORCE)][-20:]).mean(axis=0)
+        assert force[2] > 2.0, f"pressing 3 mm into the surface: contact force {force}"
+        ft = np.array([msg_to_wrench(m) for _, m in observer.take(names.FT_WRENCH)][-20:]).mean(axis=0)
+        assert ft[2] == pytest.approx(force[2] - TOOL_WEIGHT, abs=0.1)
+        time.sleep(1.0)  # the reference goes stale: the PIDs stop commanding
+        reply = call(observer, names.RESET_SERVICE)
+        assert reply.success, reply.message
+        observer.clear()
+        assert observer.wait_for(names.JOINT_STATES, 2, timeout=5)
+        after = joints(observer.take(names.JOINT_STATES))[1][0]
+        assert np.abs(after - home_js).max() <= 2 * 0.006405358 + 1e-9
+        # home, with each rotor half the backlash behind its arm, read in whole encoder counts
+        np.testing.assert_allclose(after, kin.inverse(GEOMETRY.home_pose) - 0.0087 / 2, atol=0.0065)
+    finally:
+        codes = launcher.stop()
+    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
