@@ -81,3 +81,16 @@ def test_a_dead_node_is_reported_and_respawned(tmp_path):
     assert any("motor_1_pid died (exit code -9)" in line for line in lines)
     assert sum("started hexa_plant" in line for line in lines) == 2
     assert sum("started motor_1_pid" in line for line in lines) == 1, "no respawn unless asked"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay", [0.2, 1.0, 2.5])
+def test_sigint_during_start_up_is_a_clean_exit(delay):
+    """A node stopped while it still imports or builds itself (a fresh clone compiles numba kernels first)
+    exits 0, not by KeyboardInterrupt (seen on a clean checkout: exit -2).
+    """
+    proc = subprocess.Popen([sys.executable, "-m", "hexa_msgs_py.cli.entry", "hexa_sim", "plant_node"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=30) == 0, proc.stderr.read()[-2000:]

@@ -1,7 +1,6 @@
 """What every Hexa node shares: the ``main()`` runner and diagnostics messages."""
 from __future__ import annotations
 
-import signal
 from collections.abc import Callable
 
 import rclpy
@@ -9,6 +8,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+
+from . import stop
 
 __all__ = ["run", "spin_until_signal", "make_executor", "diagnostic_array", "now_seconds", "OK", "WARN", "ERROR"]
 
@@ -29,19 +30,17 @@ def spin_until_signal(nodes: list[Node]) -> None:
     from ``spin()`` when they fire, so a node ignored SIGINT and SIGTERM. Spinning in short slices lets
     Python run our handler within 0.1 s.
     """
-    stop = []
-    previous = {sig: signal.signal(sig, lambda *_: stop.append(True)) for sig in (signal.SIGINT, signal.SIGTERM)}
+    stop.install()
     executor = make_executor()
     try:
         for node in nodes:
             executor.add_node(node)
-        while not stop:
+        while not stop.requested():
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        stop.restore()
         executor.shutdown()
         for node in nodes:
             node.destroy_node()
@@ -49,13 +48,22 @@ def spin_until_signal(nodes: list[Node]) -> None:
 
 
 def run(factory: Callable[..., Node], args: list[str] | None = None) -> None:
-    """``main()`` of a node: init, spin, and a clean exit on Ctrl-C, SIGTERM or external shutdown."""
+    """``main()`` of a node: init, spin, and a clean exit on Ctrl-C, SIGTERM or external shutdown, also when the
+    signal comes while the node is still being built.
+    """
+    stop.install()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = factory()
     except BaseException:
+        stop.restore()
         rclpy.try_shutdown()
         raise
+    if stop.requested():
+        stop.restore()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        return
     spin_until_signal([node])
 
 

@@ -147,12 +147,19 @@ class HexaPlant:
         self.backlash = motors.gearbox.backlash if cfg.backlash is None else cfg.backlash
         self.friction_torque = motors.gearbox.friction_torque if cfg.friction_torque is None else cfg.friction_torque
         self.encoder_resolution = motors.encoder_resolution
-        self.ft = FtSignalChain(load_ft_sensor(), cfg.dt, [cfg.seed, 1], cfg.ft_noise_scale, cfg.ft_bias,
-                                cfg.ft_cutoff_hz)
-        self._ft_mass = load_ft_sensor().mass
+        sensor = load_ft_sensor()
+        self.ft = FtSignalChain(sensor, cfg.dt, [cfg.seed, 1], cfg.ft_noise_scale, cfg.ft_bias, cfg.ft_cutoff_hz)
+        self._ft_mass = sensor.mass
         self.kinematics = HexaKinematics(geo)
         self.home_angles = self.kinematics.inverse(geo.home_pose)
         self.time = 0.0  # simulated seconds since construction
+        if cfg.mechanism == "hexa" and cfg.environment.kind != "free":
+            home = np.asarray(geo.home_pose)
+            centre = home[:3] + Rotation.from_euler("ZYX", home[3:]).as_matrix() @ geo.inertia.tool_offset
+            if cfg.environment.distance(centre) < geo.inertia.tool_radius:
+                raise ValueError(f"the {cfg.environment.kind} surface at height {cfg.environment.height} m cuts the "
+                                 f"tool at the home pose (its centre at z = {centre[2]:.4f} m, radius "
+                                 f"{geo.inertia.tool_radius} m); put the surface below the tool")
         self._visual = cfg.visual or cfg.gui
         with _stdout_silenced():  # PyBullet's C code prints "argv[0]=" on connect
             self._client = bullet_client.BulletClient(p.GUI if cfg.gui else p.DIRECT)
@@ -163,17 +170,9 @@ class HexaPlant:
                                     jointFeedbackMode=p.JOINT_FEEDBACK_IN_JOINT_FRAME, deterministicOverlappingPairs=1)
         self.plate: int | None = None
         self.tool_link = 1
-        self.chains_have_arms = cfg.mechanism == "hexa"
         if cfg.mechanism == "hexa":
             self.plate = self._build_plate()
         self.chains = tuple(self._build_chain(i) for i in range(6))
-        if self.plate is not None and cfg.environment.kind != "free":
-            home = np.asarray(geo.home_pose)
-            centre = home[:3] + Rotation.from_euler("ZYX", home[3:]).as_matrix() @ geo.inertia.tool_offset
-            if cfg.environment.distance(centre) < geo.inertia.tool_radius:
-                raise ValueError(f"the {cfg.environment.kind} surface at height {cfg.environment.height} m cuts the "
-                                 f"tool at the home pose (its centre at z = {centre[2]:.4f} m, radius "
-                                 f"{geo.inertia.tool_radius} m); put the surface below the tool")
         self.obstacle = cfg.environment.build(c)
         # per-step geometry of the closure kernel
         self._geo = _kernels.pack_geometry(geo.base_joints, geo.arm_angles, geo.arm_lengths, geo.rod_lengths,
@@ -292,7 +291,7 @@ class HexaPlant:
             arm_rot = Rotation.from_euler("ZY", [-lam, th]).as_matrix()
             da = arm_rot.T @ d  # rod direction in the arm frame = Ry(u_a) Rx(u_b) (0, 0, -1)
             # the arm rests on the gravity side of the play (theta grows downward): rotor half the play behind
-            half = self.backlash / 2 if self.chains_have_arms else 0.0
+            half = self.backlash / 2 if self.plate is not None else 0.0
             q[i] = (th - half, half, math.atan2(-da[0], -da[2]), math.asin(float(np.clip(da[1], -1, 1))))
         return q
 
@@ -446,12 +445,6 @@ class HexaPlant:
         rot = Rotation.from_quat(quat)
         origin = np.asarray(pos) - rot.as_matrix() @ self.geometry.inertia.plate_com
         return np.concatenate([origin, rot.as_euler("ZYX")])
-
-    def tool_point(self) -> np.ndarray:
-        """Ground truth: the lowest point of the tool's sphere in {O} [m]."""
-        pose = self.plate_pose()
-        rot = Rotation.from_euler("ZYX", pose[3:]).as_matrix()
-        return pose[:3] + rot @ self.geometry.inertia.tool_offset - (0.0, 0.0, self.geometry.inertia.tool_radius)
 
     def contact_force(self) -> np.ndarray:
         """Ground truth: the force [N] in {O} the environment exerts on the tool (normal + friction)."""

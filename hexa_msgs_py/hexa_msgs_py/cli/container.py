@@ -11,6 +11,7 @@ import sys
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 
+from hexa_msgs_py import stop
 from hexa_msgs_py.graph import load_graph, resolve_entry_point
 from hexa_msgs_py.node import spin_until_signal
 
@@ -18,6 +19,7 @@ from .launch import parse_overrides
 
 
 def main(argv: list[str]) -> int:
+    stop.install()  # a SIGINT while the nodes are built ends the container cleanly (see hexa_msgs_py.stop)
     graph = load_graph(argv[0], parse_overrides(argv[1:]))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     nodes = []

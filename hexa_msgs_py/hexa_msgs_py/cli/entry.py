@@ -3,7 +3,11 @@ from __future__ import annotations
 
 import sys
 
-from hexa_msgs_py.graph import GraphError, resolve_entry_point
+from hexa_msgs_py import stop
+
+stop.install()  # first: a SIGINT during the node's imports must not kill it with KeyboardInterrupt
+
+from hexa_msgs_py.graph import GraphError, resolve_entry_point  # noqa: E402
 
 
 def run_executable(package: str, executable: str, args: list[str]) -> int:
@@ -12,6 +16,8 @@ def run_executable(package: str, executable: str, args: list[str]) -> int:
     except GraphError as err:
         print(f"hexa run: {err}", file=sys.stderr)
         return 2
+    if stop.requested():
+        return 0  # stopped before the node existed
     return int(main([executable, *args]) or 0)
 
 
