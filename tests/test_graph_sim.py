@@ -150,8 +150,12 @@ def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
         after = lambda: [m for _, m in observer.take(names.APPLIED_VOLTAGE) if stamp(m) > killed]
         assert wait_until(lambda: any(m.effort[2] == 0.0 for m in after()), 5.0) is not None
         zero = next(stamp(m) for m in after() if m.effort[2] == 0.0)
-        others = after()[-1].effort
-        assert any(v != 0.0 for i, v in enumerate(others) if i != 2), "the other motors keep their commands"
+        time.sleep(0.5)
+        since = [m.effort for m in after() if stamp(m) >= zero]
+        assert all(e[2] == 0.0 for e in since), "motor 3 stays at 0 V"
+        # the others keep their commands (not in every sample: a stall of this VM over the timeout cuts them all)
+        driven = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != 2) for e in since])
+        assert driven >= 0.5, f"the other motors were driven in only {driven:.0%} of the samples"
         # the last command was sent before the kill; 0 V must follow within the timeout of its arrival, sampled at
         # 100 Hz (+10 ms); the plant may take that last command in a few ms late when this VM stalls its process
         # (+10 ms: one run measured 113 ms)

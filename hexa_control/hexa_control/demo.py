@@ -16,11 +16,14 @@ import yaml
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
+from hexa_kinematics import HexaKinematics
 from hexa_kinematics import demo as kinematics_demo
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import load_graph, override
 from hexa_msgs_py.probe import Probe
+from hexa_sim.environment import Environment
+from hexa_sim.plant import HexaPlant, PlantConfig
 
 from . import plant_experiments as exp
 from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
@@ -72,10 +75,6 @@ def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]
 
 def run_plant_experiments(report_dir: Path) -> None:
     """The PyBullet plant in-process: F/T before and after a tare, contact stiffness, stopped-motor drift."""
-    from hexa_kinematics import HexaKinematics
-    from hexa_sim.environment import Environment
-    from hexa_sim.plant import HexaPlant, PlantConfig
-
     kin = HexaKinematics()
     with HexaPlant(PlantConfig(ft_bias=(0.3, -0.2, 0.8, 0.01, -0.005, 0.002))) as plant:
         refs = np.tile(plant.home_angles, (1000, 1))

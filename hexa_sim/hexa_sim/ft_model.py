@@ -18,7 +18,7 @@ from hexa_description import FtSensor
 
 __all__ = ["FtSignalChain", "TARE_WINDOW"]
 
-TARE_WINDOW = 0.1  # [s] of readings averaged by a tare
+TARE_WINDOW = 0.5  # [s] of readings averaged by a tare (a shorter one caught single jerks of a hunting PID)
 
 
 class FtSignalChain:

@@ -79,6 +79,11 @@ class MotorBank:
         self.theta, self.omega = theta, omega
         self.time += steps * self.dt
 
+    @property
+    def rotor_velocity(self) -> np.ndarray:
+        """Output shaft speeds [rad/s] (the name the PyBullet plant uses too)."""
+        return self.omega.copy()
+
     def encoder(self) -> np.ndarray:
         """Quantised angles [rad], what the encoders report."""
         return quantise(self.theta, self.motors.encoder_resolution)

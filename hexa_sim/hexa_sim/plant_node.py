@@ -112,11 +112,9 @@ class PlantNode(Node):
         self._steps_per_tick = int(round(p.physics_rate_hz / p.publish_rate_hz))
         if p.backend == "pybullet":
             self.plant = HexaPlant(p.plant_config(), motors=motors)
-            self._velocity = lambda: self.plant.rotor_velocity
         else:
             kin = HexaKinematics()
             self.plant = MotorBank(motors, 1.0 / p.physics_rate_hz, kin.inverse(kin.geometry.home_pose))
-            self._velocity = lambda: self.plant.omega
         self._broken: str | None = None
         self._voltage = np.zeros(6)
         self._applied = np.zeros(6)
@@ -144,9 +142,9 @@ class PlantNode(Node):
         # (measured: 170 Hz from a 200 Hz timer) and a separate pacing thread waits for the GIL, so a timer
         # at a quarter of the period checks the deadline and ticks when it is due. After a short stall of the
         # process the missed ticks are run at once; a longer one (this VM freezes processes for 50-600 ms a few
-        # times per 10 s) pauses the simulated world beyond MAX_CATCH_UP. (Catching up 0.5 s, as before, ran
-        # the robot open loop on a stale voltage for that long and set the stiffer PIDs of the PyBullet graph
-        # oscillating: a frozen simulator is not a frozen controller.)
+        # times per 10 s) pauses the simulated world beyond MAX_CATCH_UP. (Catching up 0.5 s ran the robot open
+        # loop on a stale voltage for that long and set the stiffer PIDs of the PyBullet graph oscillating: a
+        # frozen simulator is not a frozen controller.)
         self._period = 1.0 / (p.publish_rate_hz * p.real_time_factor)
         self._deadline = time.monotonic() + self._period
         self.create_timer(self._period / 4, self._pace)
@@ -173,11 +171,11 @@ class PlantNode(Node):
 
     def _on_tick(self, now: float) -> None:
         """One publish period of simulation ending at ``now`` [s, node clock]."""
+        if self._broken is not None:
+            return  # stopped until a reset; the diagnostics say why
         timeout = self.params.command_timeout
         self._timed_out = [t is None or now - t > timeout for t in self._last_command]
         applied = np.where(self._timed_out, 0.0, self._voltage)
-        if self._broken is not None:
-            return  # stopped until a reset; the diagnostics say why
         try:
             self.plant.step(applied, self._steps_per_tick)
         except MechanismBrokenError as exc:
@@ -187,7 +185,7 @@ class PlantNode(Node):
         stamp = seconds_to_stamp(self.plant.time if self.params.publish_clock else now)
         if self._pub_clock is not None:
             self._pub_clock.publish(Clock(clock=stamp))
-        self._pub_js.publish(joints_to_msg(self.plant.encoder(), stamp, velocity=self._velocity()))
+        self._pub_js.publish(joints_to_msg(self.plant.encoder(), stamp, velocity=self.plant.rotor_velocity))
         self._tick += 1
         if self._tick % self._wrench_every == 0:
             if self._pub_wrench is not None:
