@@ -173,3 +173,17 @@ def test_conversions_refuse_bad_messages():
     js = JointState(name=[f"motor_{i}" for i in range(1, 7)], position=[0.0, 0, 0, float("nan"), 0, 0])
     with pytest.raises(MessageError, match="non-finite"):
         msg_to_joints(js)
+
+
+def test_vector_conversion_round_trips_and_refuses_nan():
+    from builtin_interfaces.msg import Time
+
+    from hexa_msgs_py.convert import MessageError, msg_to_vector, vector_to_msg
+
+    msg = vector_to_msg([1.5, -2.0, 0.25], Time(sec=3))
+    assert msg.header.frame_id == "base_link" and msg.header.stamp.sec == 3
+    np.testing.assert_array_equal(msg_to_vector(msg), [1.5, -2.0, 0.25])
+    with pytest.raises(MessageError, match="non-finite"):
+        vector_to_msg([0.0, float("nan"), 0.0], Time())
+    with pytest.raises(MessageError, match="x, y, z"):
+        vector_to_msg([0.0, 1.0], Time())

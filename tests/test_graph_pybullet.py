@@ -16,7 +16,7 @@ from std_srvs.srv import Trigger
 from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import msg_to_wrench, pose_to_msg
+from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, pose_to_msg
 from hexa_msgs_py.probe import Probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -117,8 +117,7 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
         for _ in range(60):
             pub.publish(pose_to_msg(target, observer.node.get_clock().now().to_msg()))
             time.sleep(0.05)
-        force = np.array([[m.vector.x, m.vector.y, m.vector.z]
-                          for _, m in observer.take(names.TRUE_CONTACT_FORCE)][-20:]).mean(axis=0)
+        force = np.array([msg_to_vector(m) for _, m in observer.take(names.TRUE_CONTACT_FORCE)][-20:]).mean(axis=0)
         assert force[2] > 2.0, f"pressing 3 mm into the surface: contact force {force}"
         ft = np.array([msg_to_wrench(m) for _, m in observer.take(names.FT_WRENCH)][-20:]).mean(axis=0)
         assert ft[2] == pytest.approx(force[2] - TOOL_WEIGHT, abs=0.1)

@@ -10,13 +10,14 @@ from collections.abc import Sequence
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped, WrenchStamped
+from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
 from sensor_msgs.msg import JointState
 
 from .names import BASE_FRAME, FT_FRAME, JOINT_NAMES
 
 __all__ = ["MessageError", "pose_to_msg", "msg_to_pose", "joints_to_msg", "msg_to_joints", "wrench_to_msg",
-           "msg_to_wrench", "euler_to_quaternion", "quaternion_to_euler", "stamp_to_seconds", "seconds_to_stamp"]
+           "msg_to_wrench", "vector_to_msg", "msg_to_vector", "euler_to_quaternion", "quaternion_to_euler",
+           "stamp_to_seconds", "seconds_to_stamp"]
 
 
 class MessageError(ValueError):
@@ -125,3 +126,17 @@ def wrench_to_msg(wrench, stamp: Time, frame_id: str = FT_FRAME) -> WrenchStampe
 def msg_to_wrench(msg: WrenchStamped) -> np.ndarray:
     f, t = msg.wrench.force, msg.wrench.torque
     return _finite([f.x, f.y, f.z, t.x, t.y, t.z], "wrench")
+
+
+def vector_to_msg(vector, stamp: Time, frame_id: str = BASE_FRAME) -> Vector3Stamped:
+    """A 3-vector (a force [N] in the ground-truth topics) as Vector3Stamped."""
+    v = _finite(vector, "vector", "x, y, z")
+    msg = Vector3Stamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.vector.x, msg.vector.y, msg.vector.z = (float(x) for x in v)
+    return msg
+
+
+def msg_to_vector(msg: Vector3Stamped) -> np.ndarray:
+    return _finite([msg.vector.x, msg.vector.y, msg.vector.z], "vector")

@@ -175,6 +175,7 @@ class HexaPlant:
         self.chains = tuple(self._build_chain(i) for i in range(6))
         self.obstacle = cfg.environment.build(c)
         # per-step geometry of the closure kernel
+        self._plate_com_offset = bool(geo.inertia.plate_com.any())  # else the base pose is {P}'s (hot path)
         self._geo = _kernels.pack_geometry(geo.base_joints, geo.arm_angles, geo.arm_lengths, geo.rod_lengths,
                                            geo.plate_joints)
         _kernels.warm_up()
@@ -329,16 +330,13 @@ class HexaPlant:
             st = get_states(body, joints)
             q[i] = (st[0][0], st[1][0], st[2][0], st[3][0])
             dq[i] = (st[0][1], st[1][1], st[2][1], st[3][1])
-        pos, quat = self._get_base_pose(self.plate)
+        pos, quat = self._get_base_pose(self.plate)  # the base's centre of mass
         self._plate = (pos, quat)
         # moments about the joint frame = the sensor frame; the reaction is what the sensor exerts on the tool
         if sample_ft:
             self.ft.sample(-np.asarray(self._get_joint_state(self.plate, self.tool_link)[2]))
-        if self.geometry.inertia.plate_com.any():
-            rot = Rotation.from_quat(quat).as_matrix()
-            pos = np.asarray(pos) - rot @ self.geometry.inertia.plate_com
-        worst = _kernels.closure_errors(self._q, self._geo, np.asarray(pos, dtype=float),
-                                        np.asarray(quat, dtype=float), self._closure)
+        origin = self._plate_origin(pos, quat) if self._plate_com_offset else np.asarray(pos, dtype=float)
+        worst = _kernels.closure_errors(self._q, self._geo, origin, np.asarray(quat, dtype=float), self._closure)
         if worst > self.max_closure_error:
             self.max_closure_error = worst
         if worst > self._peak_closure:
@@ -442,9 +440,11 @@ class HexaPlant:
         """Ground truth: the plate pose [x, y, z, alpha, beta, gamma] in {O} (m, rad)."""
         self._need_plate()
         pos, quat = self._plate
-        rot = Rotation.from_quat(quat)
-        origin = np.asarray(pos) - rot.as_matrix() @ self.geometry.inertia.plate_com
-        return np.concatenate([origin, rot.as_euler("ZYX")])
+        return np.concatenate([self._plate_origin(pos, quat), Rotation.from_quat(quat).as_euler("ZYX")])
+
+    def _plate_origin(self, com_position, quat) -> np.ndarray:
+        """{P}'s origin in {O} [m] from the plate's centre of mass and orientation (x, y, z, w)."""
+        return np.asarray(com_position) - Rotation.from_quat(quat).as_matrix() @ self.geometry.inertia.plate_com
 
     def contact_force(self) -> np.ndarray:
         """Ground truth: the force [N] in {O} the environment exerts on the tool (normal + friction)."""

@@ -27,7 +27,7 @@ from std_srvs.srv import Trigger
 from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import joints_to_msg, pose_to_msg, seconds_to_stamp, wrench_to_msg
+from hexa_msgs_py.convert import joints_to_msg, pose_to_msg, seconds_to_stamp, vector_to_msg, wrench_to_msg
 from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
@@ -110,7 +110,8 @@ class PlantNode(Node):
         p = self.params
         motors = load_motors()
         self._steps_per_tick = int(round(p.physics_rate_hz / p.publish_rate_hz))
-        if p.backend == "pybullet":
+        self._multibody = p.backend == "pybullet"  # the F/T sensor, ground truth and services come with it
+        if self._multibody:
             self.plant = HexaPlant(p.plant_config(), motors=motors)
         else:
             kin = HexaKinematics()
@@ -122,11 +123,10 @@ class PlantNode(Node):
         self._rejected = 0
         self._timed_out = [True] * 6
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
-        self._pub_wrench = self._pub_truth = None
-        if p.backend == "pybullet":
+        if self._multibody:
             self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
-            self._pub_truth = (self.create_publisher(PoseStamped, names.TRUE_PLATE_POSE, qos.STATE_QOS),
-                               self.create_publisher(Vector3Stamped, names.TRUE_CONTACT_FORCE, qos.STATE_QOS))
+            self._pub_true_pose = self.create_publisher(PoseStamped, names.TRUE_PLATE_POSE, qos.STATE_QOS)
+            self._pub_true_force = self.create_publisher(Vector3Stamped, names.TRUE_CONTACT_FORCE, qos.STATE_QOS)
             self.create_service(Trigger, names.ZERO_FT_SERVICE, self._on_zero_ft)
             self.create_service(Trigger, names.RESET_SERVICE, self._on_reset)
         self._pub_clock = self.create_publisher(Clock, names.CLOCK, qos.CLOCK_QOS) if p.publish_clock else None
@@ -188,7 +188,7 @@ class PlantNode(Node):
         self._pub_js.publish(joints_to_msg(self.plant.encoder(), stamp, velocity=self.plant.rotor_velocity))
         self._tick += 1
         if self._tick % self._wrench_every == 0:
-            if self._pub_wrench is not None:
+            if self._multibody:
                 self._publish_sensor_and_truth(stamp)
             self._pub_applied.publish(JointState(header=Header(stamp=stamp), name=list(names.JOINT_NAMES),
                                                  effort=applied.tolist()))
@@ -197,11 +197,8 @@ class PlantNode(Node):
     def _publish_sensor_and_truth(self, stamp) -> None:
         plant = self.plant
         self._pub_wrench.publish(wrench_to_msg(plant.ft_reading(), stamp, plant.ft.frame_id))
-        self._pub_truth[0].publish(pose_to_msg(plant.plate_pose(), stamp))
-        force = Vector3Stamped()
-        force.header = Header(stamp=stamp, frame_id=names.BASE_FRAME)
-        force.vector.x, force.vector.y, force.vector.z = plant.contact_force().tolist()
-        self._pub_truth[1].publish(force)
+        self._pub_true_pose.publish(pose_to_msg(plant.plate_pose(), stamp))
+        self._pub_true_force.publish(vector_to_msg(plant.contact_force(), stamp))
 
     def _on_zero_ft(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         if self._broken is not None:
@@ -228,7 +225,7 @@ class PlantNode(Node):
                   "applied_voltage": np.round(self._applied, 3).tolist()}
         if self._broken is not None:
             level, message = ERROR, f"stopped: {self._broken}"
-        if isinstance(self.plant, HexaPlant):
+        if self._multibody:
             values["closure_error_mm"] = f"{self.plant.take_peak_closure_error() * 1e3:.4f}"  # this period's peak
             values["max_closure_error_mm"] = f"{self.plant.max_closure_error * 1e3:.4f}"  # since start or reset
             values["environment"] = self.params.environment
