@@ -17,5 +17,8 @@ setup(
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
     entry_points={"console_scripts": ["motor_pid_node = hexa_control.motor_pid_node:main",
-                                    "trajectory_node = hexa_control.trajectory_node:main"]},
+                                    "trajectory_node = hexa_control.trajectory_node:main"],
+                  "hexa.commands": ["experiment = hexa_control.cli.experiment",
+                                    "sysid = hexa_control.cli.sysid",
+                                    "tune = hexa_control.cli.tune"]},
 )

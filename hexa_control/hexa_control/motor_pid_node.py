@@ -1,11 +1,13 @@
-"""``motor_<i>_pid``: one motor's PID loop (hexa_control.pid) between /joint_reference, /joint_states and
-/motor_<i>/command.
+"""``motor_<i>_pid``: one motor's position loop (hexa_control.position_loop: the PID of hexa_control.pid in mode
+``continuous``, ``settle_stop`` or ``double_loop``) between /joint_reference, /joint_states and /motor_<i>/command.
 
 The loop runs on each /joint_states message, at most once per 1/rate_hz of measurement time (so the command
 follows the measurement with the least delay), with dt from the message stamps. The reference, which comes
 at the trajectory's lower rate, is extrapolated to the measurement's stamp with its velocity. No command is
 sent before a reference arrives or when the reference is older than ``reference_timeout``: the plant's
-command timeout then applies 0 V. Gains default to Table 2 (motors.yaml) and kff to a/c of Table 1; all change live.
+command timeout then applies 0 V. Gains default to Table 2 (motors.yaml), kff to a/c of Table 1 and the
+settle tolerances to half an encoder count; all change live (a new mode starts afresh). Diagnostics say which
+mode, phase (tracking / driving / stopped) and loop (1, or 2 for a double-loop correction) the motor is in.
 """
 from __future__ import annotations
 
@@ -23,7 +25,8 @@ from hexa_msgs_py.node import OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
 
-from .pid import Pid, PidParams
+from .pid import PidParams
+from .position_loop import LoopParams, PositionLoop, encoder_defaults, extrapolate
 
 __all__ = ["MotorPidNode", "main"]
 
@@ -46,7 +49,10 @@ class MotorPidNode(Node):
         self.joint = names.JOINT_NAMES[i - 1]
         defaults = {"kp": motor.pid.kp, "ki": motor.pid.ki, "kd": motor.pid.kd,
                     "kff": motor.model.a / motor.model.c, "voltage_limit": motors.rated.voltage}
-        self.pid = Pid(declare(self, PidParams, defaults, on_change=lambda p: self.pid.set_params(p)).value)
+        pid = declare(self, PidParams, defaults, on_change=lambda p: self.loop.set_params(pid=p)).value
+        loop = declare(self, LoopParams, encoder_defaults(motors.encoder_resolution),
+                       on_change=lambda p: self.loop.set_params(loop=p)).value
+        self.loop = PositionLoop(pid, loop)
         # (theta_r [rad], theta_r_dot [rad/s], its stamp [s], receive time [s])
         self._reference: tuple[float, float, float, float] | None = None
         self._last_meas_time: float | None = None
@@ -90,23 +96,24 @@ class MotorPidNode(Node):
         prev = self._last_meas_time
         if prev is not None and t <= prev:  # time went back (plant restarted, bag replay): start afresh
             prev = None
-        if prev is not None and t - prev < 0.8 / self.pid.params.rate_hz:  # 20 % margin for stamp jitter
+        params = self.loop.pid.params
+        if prev is not None and t - prev < 0.8 / params.rate_hz:  # 20 % margin for stamp jitter
             return
         ref, ref_vel, ref_stamp, received = self._reference
-        if now_seconds(self) - received > self.pid.params.reference_timeout:
+        if now_seconds(self) - received > params.reference_timeout:
             self._status = "reference timed out: not commanding"
             self._last_meas_time = None  # the loop restarts from scratch when the reference comes back
             return
         self._last_meas_time = t
         if prev is None:
-            self.pid.reset()
-            dt = 1.0 / self.pid.params.rate_hz
+            self.loop.reset()
+            dt = 1.0 / params.rate_hz
         else:
             dt = t - prev
         # the reference arrives at its own (lower) rate: extrapolate it to the measurement's time with its
         # velocity, over at most reference_timeout, instead of holding a staircase
-        ahead = min(max(t - ref_stamp, 0.0), self.pid.params.reference_timeout)
-        self._last_command = self.pid.update(ref + ref_vel * ahead, picked[0], dt, ref_vel)
+        ref_now = extrapolate(ref, ref_vel, ref_stamp, t, params.reference_timeout)
+        self._last_command = self.loop.update(t, ref_now, picked[0], dt, ref_vel)
         self._status = "tracking"
         self._commanded_at = now_seconds(self)
         self._pub.publish(Float64(data=self._last_command))
@@ -118,10 +125,12 @@ class MotorPidNode(Node):
         if self._commanded_at is not None and now_seconds(self) - self._commanded_at > 1.0:
             self._status = "no measurement for over 1 s: not commanding"
         level = OK if self._status == "tracking" else WARN
+        state, gains = self.loop.state, self.loop.pid.params
         self._pub_diag.publish(diagnostic_array(self, level, self._status, {
-            "joint": self.joint, "command_V": f"{self._last_command:.3f}", "integral_V": f"{self.pid.integral:.3f}",
-            "kp": self.pid.params.kp, "ki": self.pid.params.ki, "kd": self.pid.params.kd,
-            "dropped_messages": self._dropped}))
+            "joint": self.joint, "mode": state.mode, "phase": state.phase, "loop": state.loop,
+            "settled": state.settled, "loops": state.loops, "corrections": state.corrections,
+            "command_V": f"{self._last_command:.3f}", "integral_V": f"{self.loop.pid.integral:.3f}",
+            "kp": gains.kp, "ki": gains.ki, "kd": gains.kd, "dropped_messages": self._dropped}))
 
 
 def main(args: list[str] | None = None) -> None:

@@ -11,7 +11,8 @@ import numpy as np  # noqa: E402
 
 from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_seconds  # noqa: E402
 
-__all__ = ["plot_helix_tracking", "plot_plant_experiments", "resample", "pose_series", "joint_series", "save_image"]
+__all__ = ["plot_helix_modes", "plot_helix_tracking", "plot_plant_experiments", "plot_steps", "plot_sysid", "resample",
+           "pose_series", "joint_series", "save_image"]
 
 
 def pose_series(samples) -> tuple[np.ndarray, np.ndarray]:
@@ -105,6 +106,75 @@ def plot_plant_experiments(path: Path, ft_trace, dt: float, tare_index: int, too
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _save(fig, path: Path) -> None:
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_sysid(path: Path, groups: dict) -> None:
+    """Sine sweeps and fits (Fig. 8's identification): per group ({label: [(Sweep, Identification)]}) the first
+    motor's measured and simulated angle with the voltage, then every motor's fit [%].
+    """
+    fig, axes = plt.subplots(1, len(groups) + 1, figsize=(5 * (len(groups) + 1), 4.5), squeeze=False)
+    axes = axes[0]
+    for ax, (label, runs) in zip(axes[:-1], groups.items(), strict=True):
+        sweep, fit = runs[0]
+        ax.plot(sweep.time, np.degrees(sweep.angle - sweep.angle[0]), lw=1, label="encoder")
+        ax.plot(sweep.time, np.degrees(fit.response - sweep.angle[0]), lw=0.8, ls="--",
+                label=f"eq. (24) fit, {fit.fit_percent:.1f} %")
+        ax2 = ax.twinx()
+        ax2.plot(sweep.time, sweep.voltage, color="C2", lw=0.4, alpha=0.5)
+        ax2.set_ylabel("voltage [V]", color="C2")
+        ax.set(xlabel="t [s]", ylabel="angle from start [deg]", title=f"motor {sweep.motor + 1}, {label}")
+        ax.legend(loc="upper left", fontsize=8)
+    ax = axes[-1]
+    width = 0.8 / len(groups)
+    for k, (label, runs) in enumerate(groups.items()):
+        ax.bar([s.motor + 1 + (k - (len(groups) - 1) / 2) * width for s, _ in runs], [f.fit_percent for _, f in runs],
+               width, label=label)
+    ax.set(xlabel="motor", ylabel="fit [%]", ylim=(80, 100), title="fit per motor")
+    ax.legend()
+    _save(fig, path)
+
+
+def plot_steps(path: Path, steps: dict) -> None:
+    """Step responses of motor 1 per gain set (``steps`` {name: [StepResponse] per motor})."""
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, responses in steps.items():
+        r = responses[0]
+        ax.plot(r.time, np.degrees(r.angle), lw=1, label=f"{name}: overshoot {r.overshoot:.0f} %, "
+                                                         f"settles in {r.settling_time:.2f} s")
+    r = next(iter(steps.values()))[0]
+    ax.axhline(np.degrees(r.step), color="k", lw=0.6)
+    ax.axhspan(np.degrees(r.step * (1 - r.band)), np.degrees(r.step * (1 + r.band)), color="k", alpha=0.08)
+    ax.set(xlabel="t [s]", ylabel="motor 1 angle from start [deg]", title="0.1 rad step on the assembled robot")
+    ax.legend(fontsize=8)
+    _save(fig, path)
+
+
+def plot_helix_modes(path: Path, runs: dict) -> None:
+    """Figs. 16-21 analogue: per motor the desired and measured angle over the helix and, below, the error of each
+    mode (``runs`` {mode: HelixRun}).
+    """
+    fig, axes = plt.subplots(4, 3, figsize=(16, 12), sharex=True)
+    for i in range(6):
+        top, bottom = axes[2 * (i // 3), i % 3], axes[2 * (i // 3) + 1, i % 3]
+        first = next(iter(runs.values()))
+        top.plot(first.time, np.degrees(first.desired[:, i]), color="k", lw=2, label="desired")
+        for mode, run in runs.items():
+            top.plot(run.time, np.degrees(run.encoder[:, i]), lw=0.8, label=mode)
+            bottom.plot(run.time, np.degrees(run.encoder[:, i] - run.desired[:, i]), lw=0.6, label=mode)
+        top.set(ylabel=f"theta_{i + 1} [deg]", title=f"motor {i + 1}")
+        bottom.set(ylabel="error [deg]")
+        if i >= 3:
+            bottom.set_xlabel("t [s]")
+    axes[0, 0].legend(fontsize=8)
+    axes[1, 0].legend(fontsize=8)
+    _save(fig, path)
 
 
 def save_image(path: Path, image: np.ndarray) -> None:

@@ -8,12 +8,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from ._validate import DescriptionError, Reader
 from .geometry import N_CHAINS
 from .paths import config_dir
 
 __all__ = ["DcConstants", "DcMotorChoice", "Gearbox", "MotorModel", "PidGains", "Motor", "MotorRatings", "Motors",
-           "load_motors"]
+           "load_motors", "write_motors"]
 
 
 @dataclass(frozen=True)
@@ -136,3 +138,22 @@ def load_motors(path: str | Path | None = None) -> Motors:
                                          viscous_share=dc.number("viscous_share", 0.0, 0.99)),
                   gearbox=Gearbox(backlash=gear.number("backlash", 0.0, 0.2),
                                   friction_torque=gear.number("friction_torque", 0.0, 10.0)))
+
+
+def write_motors(path: str | Path, models: dict[int, MotorModel] | None = None,
+                 gains: dict[int, PidGains] | None = None, base: str | Path | None = None,
+                 comment: str = "") -> Motors:
+    """Write a motors file in ``config/motors.yaml``'s format: ``base`` (default: the package's file) with the
+    (a, b, c) of ``models`` and the PID gains of ``gains`` ({0-based motor index: value}) replaced, and
+    ``comment`` lines on top. The written file is read back and validated; returns what it holds.
+    """
+    source = Path(base) if base else config_dir() / "motors.yaml"
+    load_motors(source)  # refuse to build on an invalid base
+    doc = yaml.safe_load(source.read_text())
+    for i, m in (models or {}).items():
+        doc["motors"][i].update(a=round(float(m.a), 4), b=round(float(m.b), 4), c=round(float(m.c), 4))
+    for i, g in (gains or {}).items():
+        doc["motors"][i].update(kp=round(float(g.kp), 4), ki=round(float(g.ki), 4), kd=round(float(g.kd), 4))
+    header = "".join(f"# {line}\n" for line in comment.splitlines())
+    Path(path).write_text(header + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
+    return load_motors(path)

@@ -1,16 +1,15 @@
 # Parameters of the sim graph (--params-file format).
-# PID gains: Table 2's (the PIDs' defaults, from motors.yaml) leave 3-4 deg of error on the PyBullet plant, whose
-# gearbox friction (0.2 N m) needs 0.5 V that kp = 14.5 V/rad only gives at 2 deg and ki = 0.6 builds in minutes.
-# Until the tuning issue identifies and tunes the loops, the sim graph uses hand-picked gains (at the end of this
-# file): helix RMS 1.3 mm in the library on the PyBullet plant, 1.3-1.7 mm over DDS, about 1 mm of which is the
-# 0.5 deg backlash the encoders cannot see; 0.5 mm on the motor model. (60/300/1.0 did 1.0 mm in the library but
-# oscillated over DDS when a PID process stalled.)
+# PID gains (at the end of this file): SIMC with tau_c = 20 ms from the models `hexa sysid` identified on the
+# PyBullet plant's unloaded motors, written by
+#   hexa sysid --out identified.yaml && hexa tune --model identified.yaml --ros-params pid.yaml
+# (the same gains `hexa experiment position` uses). Table 2's (the PIDs' defaults, from motors.yaml) are slower:
+# see README "Position control".
 hexa_plant:
   ros__parameters:
     physics_rate_hz: 1000.0
     publish_rate_hz: 200.0
-    # a stale command is held this long, then 0 V (the gearbox friction holds the arms); holding longer let a
-    # frozen PID process's last voltage swing the stiffer loops of this graph into oscillation
+    # a stale command is held this long, then 0 V (the arms then sink slowly: the gearbox friction is below their
+    # load); holding longer let a frozen PID process's last voltage swing the stiffer loops into oscillation
     command_timeout: 0.1
     real_time_factor: 1.0
     wrench_rate_hz: 200.0   # the F/T sensor at the state rate
@@ -25,14 +24,14 @@ hexa_trajectory:
     period: 8.0
     turns: 1.0
 motor_1_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 42.2086, ki: 306.5493, kd: 0.9337, kff: 0.9274}
 motor_2_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 43.3952, ki: 313.2258, kd: 0.9834, kff: 0.9476}
 motor_3_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 42.524, ki: 314.7895, kd: 0.8687, kff: 0.9523}
 motor_4_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 44.9738, ki: 326.165, kd: 1.0005, kff: 0.9867}
 motor_5_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 42.8519, ki: 311.3246, kd: 0.9467, kff: 0.9419}
 motor_6_pid:
-  ros__parameters: {kp: 40.0, ki: 100.0, kd: 0.8}
+  ros__parameters: {kp: 42.9977, ki: 312.2789, kd: 0.9512, kff: 0.9447}

@@ -1,13 +1,15 @@
 """``hexa <command> ...``: launch graphs, run nodes, and inspect topics, parameters and bags.
 
 Each sub-command lives in its own module with a ``register(subparsers)`` function that adds its parser and
-sets ``func(args) -> int`` as the default.
+sets ``func(args) -> int`` as the default. Other packages add commands through the ``hexa.commands`` entry-point
+group (name = command, value = such a module): hexa_control's ``sysid``, ``tune`` and ``experiment``.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
+from importlib.metadata import entry_points
 
 COMMANDS = ("launch", "run", "topic", "param", "bag")
 
@@ -17,6 +19,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
     for name in COMMANDS:
         importlib.import_module(f"hexa_msgs_py.cli.{name}").register(sub)
+    for entry in sorted(entry_points(group="hexa.commands"), key=lambda e: e.name):
+        entry.load().register(sub)
     return parser
 
 

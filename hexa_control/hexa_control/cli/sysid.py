@@ -1,0 +1,105 @@
+"""``hexa sysid``: identify eq. (24) per motor from sine sweeps and write a motors file (motors.yaml's format) and
+a plot.
+
+Sources: the simulator in-process (default; ``--mechanism rotors_only`` for unloaded motors, which get a biased
+sweep, or ``hexa`` for the assembled robot), or ``--bag`` a rosbag2 bag of /joint_states and /motor_<i>/command
+recorded while any driver (the real robot through the bridge) ran a sweep.
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+# the simulator, scipy and rclpy are imported when the command runs, not when `hexa` builds its parser
+
+
+def read_bag(path: Path, motors: list[int]):
+    """[(motor, Sweep)] from a bag: /joint_states positions at their header stamps, /motor_<i>/command (Float64,
+    unstamped) at the bag's receive times.
+    """
+    import numpy as np
+    from rclpy.serialization import deserialize_message
+    from rosbags.rosbag2 import Reader
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+
+    from hexa_msgs_py import names
+    from hexa_msgs_py.convert import msg_to_joints, stamp_to_seconds
+
+    from ..sysid import sweep_from_log
+
+    states, commands = [], {i: [] for i in motors}
+    topics = {names.motor_command(i + 1): i for i in motors}
+    with Reader(path) as reader:
+        for conn, stamp, raw in reader.messages():
+            if conn.topic == names.JOINT_STATES:
+                msg = deserialize_message(raw, JointState)
+                states.append((stamp_to_seconds(msg.header.stamp), msg_to_joints(msg)[0]))
+            elif conn.topic in topics:
+                commands[topics[conn.topic]].append((stamp * 1e-9, deserialize_message(raw, Float64).data))
+    if not states:
+        raise ValueError(f"{path} holds no {names.JOINT_STATES}")
+    t_state = np.array([t for t, _ in states])
+    angles = np.array([q for _, q in states])
+    out = []
+    for i in motors:
+        if not commands[i]:
+            raise ValueError(f"{path} holds no {names.motor_command(i + 1)}")
+        t_cmd, v = np.array(commands[i]).T
+        out.append(sweep_from_log(i, t_state, angles[:, i], t_cmd, v))
+    return out
+
+
+def _run(args: argparse.Namespace) -> int:
+    from hexa_description import load_motors
+    from hexa_description.motors import write_motors
+    from hexa_sim.plant import PlantConfig
+
+    from ..motor_experiments import identify
+    from ..pid import PidParams
+    from ..position_study import StudyConfig
+    from ..report import plot_sysid
+    from ..sysid import ChirpParams, fit_motor_model
+
+    motors = [m - 1 for m in args.motors]
+    study = StudyConfig()
+    if args.bag:
+        runs = [(s, fit_motor_model(s)) for s in read_bag(args.bag, motors)]
+    else:
+        base = study.unloaded if args.mechanism == "rotors_only" else study.assembled
+        overrides = {k: getattr(args, k) for k in ("amplitude", "bias", "hold_gain", "f_start", "f_end", "duration")
+                     if getattr(args, k) is not None}
+        chirp = ChirpParams(**{**{f: getattr(base, f) for f in base.__dataclass_fields__}, **overrides})
+        table2 = load_motors().motors[0].pid
+        hold = PidParams(kp=table2.kp, ki=table2.ki, kd=table2.kd, rate_hz=1.0 / args.period)
+        runs = identify(PlantConfig(mechanism=args.mechanism, ft_noise_scale=0.0), chirp, hold, args.period, motors)
+    print("motor        a        b        c   friction_V  load_V   fit_%   residual_rms_rad")
+    for sweep, fit in runs:
+        m = fit.model
+        print(f"{sweep.motor + 1:5d} {m.a:8.3f} {m.b:8.3f} {m.c:8.3f} {fit.friction:10.3f} {fit.load:7.3f} "
+              f"{fit.fit_percent:7.2f} {fit.residual_rms:12.5f}")
+    source = f"bag {args.bag}" if args.bag else f"the PyBullet plant ({args.mechanism})"
+    write_motors(args.out, models={s.motor: f.model for s, f in runs},
+                 comment=f"identified by `hexa sysid` from {source}: a, b, c of eq. (24) replaced for motors "
+                         f"{', '.join(str(s.motor + 1) for s, _ in runs)}")
+    print(f"wrote {args.out}")
+    if args.plot:
+        plot_sysid(args.plot, {source: runs})
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("sysid", help="identify the motors' eq. (24) from sine sweeps", description=__doc__)
+    parser.add_argument("--bag", type=Path, help="fit a recorded bag instead of running the simulator")
+    parser.add_argument("--mechanism", choices=("rotors_only", "hexa"), default="rotors_only",
+                        help="simulator: unloaded motors (default) or the assembled robot")
+    parser.add_argument("--motors", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6], choices=range(1, 7),
+                        metavar="N", help="motors to identify (1..6)")
+    parser.add_argument("--period", type=float, default=0.005, help="sample period [s] (simulator)")
+    for name, unit in (("amplitude", "V"), ("bias", "V"), ("hold-gain", "V/rad"), ("f-start", "Hz"),
+                       ("f-end", "Hz"), ("duration", "s")):
+        parser.add_argument(f"--{name}", type=float, help=f"sweep {name} [{unit}] (default: the study's)")
+    parser.add_argument("--out", type=Path, default=Path("identified_motors.yaml"), help="motors file to write")
+    parser.add_argument("--plot", type=Path, help="also write a PNG of the fits")
+    parser.set_defaults(func=_run)

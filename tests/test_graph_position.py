@@ -1,0 +1,73 @@
+"""The position experiment through the node graph (issue: position control): it agrees with the in-process run, and
+the motor PID nodes run the paper's modes, say so in their diagnostics and change mode live.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from graph_tools import sim_graph, start, wait_until
+
+from hexa_control.position_experiment import PositionExperiment, run_helix
+from hexa_control.position_graph import run_helix_graph
+from hexa_control.position_loop import LoopParams, encoder_defaults
+from hexa_control.position_study import helix_gains
+from hexa_control.trajectory import HelixParams
+from hexa_control.tuning import tune
+from hexa_description import load_motors
+from hexa_msgs_py import names
+from hexa_msgs_py.probe import Probe, set_parameter
+
+pytestmark = [pytest.mark.slow, pytest.mark.graph]
+MOTORS = load_motors()
+LOOP = LoopParams(**encoder_defaults(MOTORS.encoder_resolution))
+MODELS = [m.model for m in MOTORS.motors]
+GAINS = helix_gains(MODELS, [tune("simc", m, 0.005, tau_c=0.02).gains for m in MODELS], 0.005)
+# The stated agreement of the helix's MAE [deg], graph vs in-process: per motor, and of the six motors' mean. The graph
+# adds transport delay and this VM's stalls (a stalled PID process lets its motor lag by a degree or two for a moment).
+AGREEMENT_PER_MOTOR, AGREEMENT_MEAN = 0.25, 0.15
+
+
+def test_graph_and_in_process_helix_agree():
+    exp = PositionExperiment()
+    graph = run_helix_graph("continuous", GAINS, LOOP, exp).table()
+    inproc = run_helix("continuous", GAINS, LOOP, exp).table()
+    assert np.all(np.abs(graph.mae - inproc.mae) <= AGREEMENT_PER_MOTOR), (graph.mae, inproc.mae)
+    assert abs(graph.mae.mean() - inproc.mae.mean()) <= AGREEMENT_MEAN, (graph.mae, inproc.mae)
+
+
+def pid_status(probe: Probe, motor: int, after: float) -> dict[str, str]:
+    """The key/values of the last diagnostics of motor_<motor>_pid received after ``after`` (monotonic s)."""
+    for received, msg in reversed(probe.take(names.DIAGNOSTICS)):
+        for status in msg.status:
+            if received > after and status.name.endswith(f"motor_{motor}_pid"):
+                return {kv.key: kv.value for kv in status.values}
+    return {}
+
+
+def test_pid_nodes_run_the_double_loop_and_switch_mode_live(tmp_path):
+    helix = HelixParams(radius=0.04, rise=0.03, period=8.0, turns=1.0)
+    params = {"hexa_trajectory": {"radius": helix.radius, "rise": helix.rise, "start_delay": 1.0}}
+    for i in range(6):
+        params[f"motor_{i + 1}_pid"] = {"mode": "double_loop"}
+    probe = Probe({names.DIAGNOSTICS: DiagnosticArray})
+    launcher = start(sim_graph(tmp_path, backend="pybullet", **params))
+    try:
+        t0 = time.monotonic()
+        assert wait_until(lambda: pid_status(probe, 3, t0).get("corrections", "0") != "0", 30.0) is not None, \
+            f"motor 3 made no double-loop correction: {pid_status(probe, 3, t0)}"
+        status = pid_status(probe, 3, t0)
+        assert status["mode"] == "double_loop" and status["phase"] in ("driving", "stopped"), status
+        refused = set_parameter(probe, "/motor_3_pid", "mode", "normal")
+        assert not refused.successful and "not one of" in refused.reason, refused.reason
+        result = set_parameter(probe, "/motor_3_pid", "mode", "continuous")
+        assert result.successful, result.reason
+        t1 = time.monotonic()
+        assert wait_until(lambda: pid_status(probe, 3, t1).get("mode") == "continuous", 5.0) is not None
+        assert pid_status(probe, 3, t1)["phase"] == "tracking"
+    finally:
+        codes = launcher.stop()
+        probe.close()
+    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])

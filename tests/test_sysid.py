@@ -1,0 +1,142 @@
+"""System identification (hexa_control.sysid) and tuning (hexa_control.tuning): the fit against data from an
+independent simulation of eq. (24), then on the PyBullet plant against its true (a, b, c); the tuning rules
+against the closed loops they promise.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from hexa_control.motor_experiments import identify, step_response
+from hexa_control.pid import PidParams
+from hexa_control.position_study import StudyConfig
+from hexa_control.sysid import ChirpParams, Sweep, chirp_voltage, fit_motor_model, sweep_from_log
+from hexa_control.tuning import simc, tune, ultimate_gain, ziegler_nichols
+from hexa_description import load_motors
+from hexa_description.motors import MotorModel
+from hexa_sim.motor_model import quantise
+from hexa_sim.plant import HexaPlant, PlantConfig
+
+MOTORS = load_motors()
+RES = MOTORS.encoder_resolution
+PERIOD = 0.005
+TABLE2 = MOTORS.motors[0].pid
+HOLD = PidParams(kp=TABLE2.kp, ki=TABLE2.ki, kd=TABLE2.kd, rate_hz=1.0 / PERIOD)
+
+
+def lsim_sweep(model: MotorModel, chirp: ChirpParams, friction: float = 0.0) -> Sweep:
+    """Eq. (24) by scipy.signal.lsim at 1 kHz (plus a constant friction voltage opposing a motor that turns one
+    way), sampled every PERIOD through the encoder's quantiser.
+    """
+    fine = np.arange(0.0, chirp.duration + 2 * chirp.settle, 1e-3)
+    volts = chirp_voltage(chirp, np.floor(fine / PERIOD) * PERIOD - chirp.settle)  # held per PERIOD
+    drive = volts - friction * (volts > 0)
+    _, theta, _ = signal.lsim(signal.lti([model.c], [1.0, model.a, model.b]), drive, fine, interp=False)
+    step = round(PERIOD / 1e-3)
+    return Sweep(motor=0, time=fine[::step], voltage=volts[::step], angle=quantise(theta[::step], RES))
+
+
+def test_fit_recovers_eq_24_from_an_independent_simulation_through_the_encoder():
+    truth = MotorModel(a=34.92, b=0.07, c=37.69)
+    chirp = StudyConfig().unloaded
+    for friction in (0.0, 0.45):
+        fit = fit_motor_model(lsim_sweep(truth, chirp, friction))
+        assert fit.model.a == pytest.approx(truth.a, rel=0.01) and fit.model.c == pytest.approx(truth.c, rel=0.01)
+        assert fit.friction + fit.load == pytest.approx(friction, abs=0.03)
+        assert fit.fit_percent > 99.0 and fit.residual_rms < RES
+
+
+def test_without_its_friction_term_the_paper_model_is_biased():
+    truth = MotorModel(a=34.92, b=0.07, c=37.69)
+    sweep = lsim_sweep(truth, ChirpParams(amplitude=3.0, bias=4.0, hold_gain=0.0), friction=0.45)
+    plain, full = fit_motor_model(sweep, friction=False), fit_motor_model(sweep)
+    assert abs(plain.model.a / truth.a - 1) > 0.05 > abs(full.model.a / truth.a - 1), (plain.model, full.model)
+
+
+@pytest.mark.slow
+def test_unloaded_plant_motors_within_5_percent_of_the_plants_truth():
+    """With a 10 % seeded spread the plant's motors are not Table 1's: the fit must find the plant's."""
+    config = PlantConfig(mechanism="rotors_only", ft_noise_scale=0.0, motor_spread=0.1, seed=3)
+    with HexaPlant(config) as plant:
+        truth = plant.motors.models()
+    runs = identify(config, StudyConfig().unloaded, HOLD, PERIOD)
+    for (sweep, fit), true in zip(runs, truth, strict=True):
+        assert abs(fit.model.a / true.a - 1) < 0.05 and abs(fit.model.c / true.c - 1) < 0.05, (sweep.motor, fit, true)
+        assert fit.fit_percent > 99.0
+    moved = [abs(t.c / p.c - 1) for t, p in zip(truth, (m.model for m in MOTORS.motors), strict=True)]
+    assert max(moved) > 0.05, "the spread moved some motor away from Table 1"
+
+
+@pytest.mark.slow
+def test_on_the_assembled_robot_the_arm_adds_inertia_and_the_held_arms_a_spring():
+    unloaded = identify(PlantConfig(mechanism="rotors_only", ft_noise_scale=0.0), StudyConfig().unloaded, HOLD,
+                        PERIOD, motors=[0])[0][1]
+    assembled = identify(PlantConfig(ft_noise_scale=0.0), StudyConfig().assembled, HOLD, PERIOD, motors=[0])[0][1]
+    assert assembled.model.c < 0.8 * unloaded.model.c, "1/J falls"
+    assert assembled.model.a / assembled.model.c == pytest.approx(unloaded.model.a / unloaded.model.c, rel=0.15)
+    assert assembled.model.b > 10.0, "the five held loops push back through the plate"
+    assert assembled.fit_percent > 90.0
+
+
+def test_sweep_from_a_log_holds_each_command_until_the_next_sample():
+    t_state = np.array([0.0, 0.01, 0.02, 0.03, 0.04])
+    # commands answering the samples at 0.0, 0.01 and 0.03, 1 ms later; none answers 0.02
+    sweep = sweep_from_log(2, t_state, np.arange(5.0), np.array([0.001, 0.011, 0.031]), np.array([1.0, 2.0, 3.0]))
+    np.testing.assert_array_equal(sweep.voltage, [1.0, 2.0, 2.0, 3.0])
+    np.testing.assert_array_equal(sweep.angle, [0.0, 1.0, 2.0, 3.0])
+    np.testing.assert_allclose(sweep.time, [0.0, 0.01, 0.02, 0.03])
+    with pytest.raises(ValueError, match="increase"):
+        sweep_from_log(0, t_state[::-1], np.arange(5.0), np.array([0.0]), np.array([1.0]))
+
+
+def test_bad_sweeps_are_refused():
+    with pytest.raises(ValueError, match="rise"):
+        ChirpParams(f_start=5.0, f_end=1.0)
+    with pytest.raises(ValueError, match="hold_gain = 0"):
+        ChirpParams(bias=3.0, hold_gain=10.0)
+    still = Sweep(0, np.arange(100) * PERIOD, np.ones(100), np.zeros(100))
+    with pytest.raises(ValueError, match="did not move"):
+        fit_motor_model(still)
+
+
+def closed_loop_radius(model: MotorModel, kp: float, delay_samples: int) -> float:
+    """Largest pole magnitude of kp * (ZOH eq. 24 with delay) in unity feedback (scipy, not python-control)."""
+    num, den, _ = signal.cont2discrete(([model.c], [1.0, model.a, model.b]), PERIOD, method="zoh")
+    num = np.trim_zeros(np.ravel(num), "f")
+    den = np.concatenate([den, np.zeros(delay_samples)])
+    char = np.polyadd(den, kp * num)
+    return float(np.abs(np.roots(char)).max())
+
+
+@pytest.mark.parametrize("delay", [0, 1, 2])
+def test_ziegler_nichols_ultimate_gain_is_the_stability_limit(delay):
+    model = MOTORS.motors[0].model
+    ku, tu = ultimate_gain(model, PERIOD, delay)
+    assert closed_loop_radius(model, 0.97 * ku, delay) < 1.0 < closed_loop_radius(model, 1.03 * ku, delay)
+    zn = ziegler_nichols(model, PERIOD, delay).gains
+    assert zn.kp == pytest.approx(0.6 * ku) and zn.ki == pytest.approx(zn.kp / (tu / 2))
+
+
+def test_simc_keeps_its_robustness_and_slows_with_tau_c():
+    model = MOTORS.motors[0].model
+    tight, loose = simc(model, PERIOD, tau_c=0.0075), simc(model, PERIOD, tau_c=0.05)
+    assert loose.gains.kp < tight.gains.kp and loose.gains.ki < tight.gains.ki
+    ku, _ = ultimate_gain(model, PERIOD, 1)
+    assert tight.gains.kp < ku / 1.4, "SIMC's tight tuning keeps a gain margin"
+    with pytest.raises(ValueError, match="rule"):
+        tune("imc", model, PERIOD)
+    with pytest.raises(ValueError, match="real stable poles"):
+        tune("simc", MotorModel(a=1.0, b=10.0, c=1.0), PERIOD)
+
+
+@pytest.mark.slow
+def test_step_responses_rank_the_rules_as_their_designs_promise():
+    plant = PlantConfig(ft_noise_scale=0.0)
+    model = MOTORS.motors[0].model
+    zn = step_response(plant, 0, tune("zn", model, PERIOD).gains)
+    sc = step_response(plant, 0, tune("simc", model, PERIOD, tau_c=0.02).gains)
+    paper = step_response(plant, 0, TABLE2)
+    assert zn.overshoot > 40.0 > sc.overshoot > paper.overshoot, (zn.overshoot, sc.overshoot, paper.overshoot)
+    for r in (zn, sc, paper):
+        assert abs(r.steady_state_error) < RES and np.isfinite(r.settling_time)
