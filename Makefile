@@ -34,6 +34,7 @@ demo: setup
 bench: setup
 	$(PY) bench/bench_kinematics.py
 	$(PY) bench/bench_plant.py
+	$(PY) bench/bench_position.py
 	$(PY) bench/bench_graph.py
 
 train-fk: setup

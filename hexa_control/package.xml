@@ -19,6 +19,10 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <!-- python-control (tuning) from pip, pinned in requirements.txt, as rosbags is for hexa_msgs_py -->
+  <exec_depend>python3-control-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -85,3 +85,18 @@ def test_a_new_mode_starts_afresh_and_bad_input_changes_nothing():
     assert (lp.state, lp.pid.integral) == before
     assert "not one of" in check(LoopParams, "mode", "normal")
     assert "outside" in check(LoopParams, "tolerance", -0.1)
+
+
+@pytest.mark.parametrize("resume", [True, False])
+def test_a_new_loop_resumes_the_integral_or_starts_from_zero(resume):
+    lp = loop("settle_stop", resume_integral=resume)
+    run(lp, 0.0, 0.2, 1.0, 0.995)  # 1.6 tolerances short: the integral builds
+    built = lp.pid.integral
+    assert built > 0.0 and lp.state.phase == "driving"
+    run(lp, 0.2, 0.05, 1.0, 1.0)  # reached: stopped, the integral frozen
+    assert lp.state.settled and lp.pid.integral == pytest.approx(built, abs=GAINS.ki * TOL * 0.05)
+    stopped_integral = lp.pid.integral
+    lp.update(0.3, 1.01, 1.0, DT)  # a new target
+    assert lp.state.phase == "driving"
+    expected = stopped_integral if resume else 0.0
+    assert lp.pid.integral == pytest.approx(expected + GAINS.ki * 0.01 * DT)

@@ -1,8 +1,9 @@
-"""``make demo``: the kinematics demonstration, the sim graph (PyBullet plant) tracking one helix period, then the
-plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), with a report.
+"""``make demo``: the kinematics demonstration, the sim graph (PyBullet plant) tracking one helix period, the
+plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), then the position-control
+study (identification, tuning, the helix in each PID mode in-process and through the graph), with a report.
 
 Writes report/helix_tracking.png and .csv, report/pybullet_plant.png and report/pybullet_robot.png (a rendering of
-the multibody), and prints the figures.
+the multibody), report/position_*.csv and .png (Tables 1-3, Figs. 16-21 analogues), and prints the figures.
 """
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, PlantConfig
 
 from . import plant_experiments as exp
+from .cli.experiment import run_position
 from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
 
 
@@ -118,6 +120,9 @@ def main(argv: list[str] | None = None) -> None:
     run_plant_experiments(args.report)
     for name in ("helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png"):
         print(f"report: {(args.report / name).resolve()}")
+    print()
+    print("position control (hexa experiment position --graph) ...", flush=True)
+    run_position(args.report, graph=True)
 
 
 if __name__ == "__main__":

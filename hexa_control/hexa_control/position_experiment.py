@@ -43,11 +43,14 @@ class PositionExperiment:
 
 @dataclass(frozen=True)
 class ErrorTable:
-    """Table 3's figures per motor: MSE [deg^2], MAE [deg], NRMSE = RMSE / (max - min of the desired angle)."""
+    """Table 3's figures per motor: MSE [deg^2], MAE [deg], NRMSE = RMSE / (max - min of the desired angle); and
+    the median absolute error [deg], which a few bad moments do not move (the graph's comparison uses it).
+    """
 
     mse: np.ndarray
     mae: np.ndarray
     nrmse: np.ndarray
+    median: np.ndarray
 
 
 def error_table(desired: np.ndarray, actual: np.ndarray) -> ErrorTable:
@@ -55,7 +58,8 @@ def error_table(desired: np.ndarray, actual: np.ndarray) -> ErrorTable:
     err = np.degrees(np.asarray(actual) - np.asarray(desired))
     span = np.degrees(np.ptp(desired, axis=0))
     mse = np.mean(err ** 2, axis=0)
-    return ErrorTable(mse=mse, mae=np.mean(np.abs(err), axis=0), nrmse=np.sqrt(mse) / span)
+    return ErrorTable(mse=mse, mae=np.mean(np.abs(err), axis=0), nrmse=np.sqrt(mse) / span,
+                      median=np.median(np.abs(err), axis=0))
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,11 @@
   then again after each further delay (the paper's "adjustment process is carried out continuously").
 
 OUR CHOICES where the paper is silent: the reached-test (tolerance held for ``settle_time``), the new-target test
-(the reference moved beyond the tolerance), 0 V while stopped, and a PID reset (integral 0) at the start of every
-loop, since the paper runs each loop afresh. A loop tracks the moving reference with its velocity feedforward,
-the same PID as ``continuous``.
+(the reference moved beyond the tolerance), 0 V while stopped, and what a new loop starts from: by default
+(``resume_integral``) the integral the last loop ended with, which holds the arm's static load (gravity, friction),
+so a loop does not start by sliding back until its integral rebuilt; the derivative filter starts afresh. With
+``resume_integral`` false each loop starts from 0 (measured on the helix: double-loop MSE 2-3x higher, settle-stop
+hardly changed). A loop tracks the moving reference with its velocity feedforward, the same PID as ``continuous``.
 """
 from __future__ import annotations
 
@@ -44,6 +46,8 @@ class LoopParams:
                                 low=0.001, high=60.0)
     recheck_threshold: float = spec(0.0032, "double_loop: run a second loop when the error then exceeds this "
                                             "[rad]", low=0.0, high=0.5)
+    resume_integral: bool = spec(True, "settle_stop/double_loop: a new loop starts from the integral the last one "
+                                       "ended with (the arm's static load), not from 0")
 
 
 @dataclass(frozen=True)
@@ -115,7 +119,10 @@ class PositionLoop:
                 self.reset()
 
     def _start_loop(self, loop: int) -> None:
+        integral = self.pid.integral
         self.pid.reset()
+        if self.params.resume_integral:
+            self.pid.integral = integral
         self._phase, self._loop, self._within_since = "driving", loop, None
         self.loops += 1
         self.corrections += loop > 1

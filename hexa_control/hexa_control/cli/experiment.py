@@ -35,7 +35,8 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
         path = report / "position_table3_graph.csv"
         with path.open("w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "in_process_mae_deg"])
+            w.writerow(["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "median_abs_deg", "in_process_mae_deg",
+                        "in_process_median_abs_deg"])
             for mode in modes:
                 print(f"helix in mode {mode} through the node graph ...", flush=True)
                 t1 = time.monotonic()
@@ -44,9 +45,11 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
                 graph_runs[mode] = run
                 tab, ref = run.table(), study.helix[mode].table()
                 for i in range(6):
-                    w.writerow([mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], ref.mae[i]])
-                print(f"  MAE [deg] graph {np.round(tab.mae, 3).tolist()}\n"
-                      f"            in-process {np.round(ref.mae, 3).tolist()}")
+                    w.writerow([mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], tab.median[i], ref.mae[i],
+                                ref.median[i]])
+                for name in ("mae", "median"):
+                    print(f"  {name} [deg] graph {np.round(getattr(tab, name), 3).tolist()}, "
+                          f"in-process {np.round(getattr(ref, name), 3).tolist()}")
         files.append(path)
     for f in files:
         print(f"report: {f.resolve()}")
