@@ -14,8 +14,7 @@ import time
 from hexa_control.position_experiment import run_helix
 from hexa_control.position_graph import run_helix_graph
 from hexa_control.position_loop import MODES, LoopParams, encoder_defaults
-from hexa_control.position_study import helix_gains
-from hexa_control.tuning import tune
+from hexa_control.position_study import study_gains
 from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 
@@ -23,7 +22,7 @@ from hexa_kinematics import HexaKinematics
 def main() -> None:
     motors = load_motors()
     models = [m.model for m in motors.motors]
-    gains = helix_gains(models, [tune("simc", m, 0.005, tau_c=0.02).gains for m in models], 0.005)
+    gains = study_gains(models)
     loop = LoopParams(**encoder_defaults(motors.encoder_resolution))
     kin = HexaKinematics()
     print(f"helix experiment (1 turn, 10 s of robot time), {platform.processor() or platform.machine()}, "

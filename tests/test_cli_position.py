@@ -34,7 +34,7 @@ class RecordingIO(PlantIO):
         self.log: list[tuple[float, np.ndarray, np.ndarray]] = []
 
     def apply(self, voltage: np.ndarray) -> None:
-        self.log.append((self.plant.time, self.read(), np.array(voltage)))
+        self.log.append((*self.read(), np.array(voltage)))
         super().apply(voltage)
 
 

@@ -13,18 +13,18 @@ from graph_tools import sim_graph, start, wait_until
 from hexa_control.position_experiment import PositionExperiment, run_helix
 from hexa_control.position_graph import run_helix_graph
 from hexa_control.position_loop import LoopParams, encoder_defaults
-from hexa_control.position_study import helix_gains
+from hexa_control.position_study import study_gains
 from hexa_control.trajectory import HelixParams
-from hexa_control.tuning import tune
 from hexa_description import load_motors
 from hexa_msgs_py import names
+from hexa_msgs_py.cli.main import main as hexa_main
 from hexa_msgs_py.probe import Probe, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 MOTORS = load_motors()
 LOOP = LoopParams(**encoder_defaults(MOTORS.encoder_resolution))
 MODELS = [m.model for m in MOTORS.motors]
-GAINS = helix_gains(MODELS, [tune("simc", m, 0.005, tau_c=0.02).gains for m in MODELS], 0.005)
+GAINS = study_gains(MODELS)
 # The stated agreement, graph vs in-process, of each motor's median absolute error over the helix [deg]. The graph
 # adds transport delay and this VM's stalls: a stalled process lets the motors lag by degrees for a moment, which
 # moves the MAE (measured: 0.01-0.25 deg more over DDS in continuous mode) but hardly the median (0.01-0.03 deg).
@@ -70,4 +70,25 @@ def test_pid_nodes_run_the_double_loop_and_switch_mode_live(tmp_path):
     finally:
         codes = launcher.stop()
         probe.close()
+    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+
+
+def test_sysid_through_the_topics_of_a_running_plant(tmp_path):
+    """`hexa sysid --source ros` against the plant node alone (motor-model backend: eq. (24) exactly, behind the
+    encoder), over DDS: what it would do with the bridge on the real robot. The fit takes the voltages the plant
+    reports it applied (when this process stalls, the plant holds a command longer than the command log says:
+    fitted on the commands, two runs in three came out 20-48 % low). The plant stamps with simulated time: when
+    this VM stalls the plant, it pauses, and wall stamps would put holds in the log the motor never had.
+    """
+    others = ("hexa_kinematics", "hexa_trajectory", *(f"motor_{i}_pid" for i in range(1, 7)))
+    launcher = start(sim_graph(tmp_path, drop=others, hexa_plant={"publish_clock": True}))
+    try:
+        out = tmp_path / "identified.yaml"
+        assert hexa_main(["sysid", "--source", "ros", "--motors", "1", "2", "3", "--out", str(out)]) == 0
+    finally:
+        codes = launcher.stop()
+    found = load_motors(out).motors
+    for i in range(3):
+        assert found[i].model.a == pytest.approx(MOTORS.motors[i].model.a, rel=0.05), (i, found[i].model)
+        assert found[i].model.c == pytest.approx(MOTORS.motors[i].model.c, rel=0.05), (i, found[i].model)
     assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from hexa_control.position_experiment import error_table, run_helix
-from hexa_control.position_study import helix_gains
-from hexa_control.tuning import tune
+from hexa_control.position_study import study_gains
 from hexa_description import load_motors
 
 pytestmark = pytest.mark.slow
@@ -18,7 +17,7 @@ MOTORS = load_motors()
 @pytest.fixture(scope="module")
 def runs():
     models = [m.model for m in MOTORS.motors]  # the plant's truth; the study uses its identified models
-    gains = helix_gains(models, [tune("simc", m, 0.005, tau_c=0.02).gains for m in models], 0.005)
+    gains = study_gains(models)
     return {mode: run_helix(mode, gains) for mode in ("continuous", "settle_stop", "double_loop")}
 
 

@@ -100,3 +100,23 @@ def test_a_new_loop_resumes_the_integral_or_starts_from_zero(resume):
     assert lp.state.phase == "driving"
     expected = stopped_integral if resume else 0.0
     assert lp.pid.integral == pytest.approx(expected + GAINS.ki * 0.01 * DT)
+
+
+def test_a_stopped_loop_refuses_bad_input_without_starting_a_loop():
+    lp = loop("double_loop")
+    run(lp, 0.0, 0.1, 1.0, 1.0)
+    before = lp.state
+    for args in ((0.2, 1.1, 1.0, DT, float("nan")), (0.2, 1.1, 1.0, 0.0, 0.0)):
+        with pytest.raises(ValueError, match="finite and dt > 0"):
+            lp.update(*args)
+        assert lp.state == before
+
+
+def test_new_gains_while_stopped_keep_the_integral_a_next_loop_resumes():
+    lp = loop("settle_stop")
+    run(lp, 0.0, 0.2, 1.0, 0.995)
+    run(lp, 0.2, 0.05, 1.0, 1.0)
+    held = lp.pid.integral
+    assert lp.state.settled and held > 0.0
+    lp.set_params(pid=PidParams(kp=80.0, ki=100.0, kd=2.0, kff=0.9))
+    assert lp.pid.integral == held

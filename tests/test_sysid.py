@@ -12,7 +12,7 @@ from hexa_control.motor_experiments import identify, step_response
 from hexa_control.pid import PidParams
 from hexa_control.position_study import StudyConfig
 from hexa_control.sysid import ChirpParams, Sweep, chirp_voltage, fit_motor_model, sweep_from_log
-from hexa_control.tuning import simc, tune, ultimate_gain, ziegler_nichols
+from hexa_control.tuning import loop_margins, simc, tune, ultimate_gain, ziegler_nichols
 from hexa_description import load_motors
 from hexa_description.motors import MotorModel
 from hexa_sim.motor_model import quantise
@@ -22,7 +22,7 @@ MOTORS = load_motors()
 RES = MOTORS.encoder_resolution
 PERIOD = 0.005
 TABLE2 = MOTORS.motors[0].pid
-HOLD = PidParams(kp=TABLE2.kp, ki=TABLE2.ki, kd=TABLE2.kd, rate_hz=1.0 / PERIOD)
+HOLD = PidParams.from_gains(TABLE2, rate_hz=1.0 / PERIOD)
 
 
 def lsim_sweep(model: MotorModel, chirp: ChirpParams, friction: float = 0.0) -> Sweep:
@@ -118,12 +118,37 @@ def test_ziegler_nichols_ultimate_gain_is_the_stability_limit(delay):
     assert zn.kp == pytest.approx(0.6 * ku) and zn.ki == pytest.approx(zn.kp / (tu / 2))
 
 
-def test_simc_keeps_its_robustness_and_slows_with_tau_c():
+def pid_loop_radius(model: MotorModel, gains, scale: float, delay_samples: int = 1, cutoff_hz: float = 10.0) -> float:
+    """Largest closed-loop pole magnitude with the PID as hexa_control.pid computes it, scaled by ``scale``:
+    C(z) = kp + ki T / (z - 1) + kd alpha (z - 1) / (T (z - 1 + alpha)), polynomials by numpy.
+    """
+    alpha = PERIOD / (PERIOD + 1.0 / (2 * np.pi * cutoff_hz))
+    z1, zf = np.array([1.0, -1.0]), np.array([1.0, alpha - 1.0])
+    num_c = np.polyadd(np.polyadd(gains.kp * np.polymul(z1, zf), gains.ki * PERIOD * zf),
+                       gains.kd * alpha / PERIOD * np.polymul(z1, z1))
+    den_c = np.polymul(z1, zf)
+    num_g, den_g, _ = signal.cont2discrete(([model.c], [1.0, model.a, model.b]), PERIOD, method="zoh")
+    num_g = np.trim_zeros(np.ravel(num_g), "f")
+    den_g = np.concatenate([den_g, np.zeros(delay_samples)])
+    char = np.polyadd(np.polymul(den_c, den_g), scale * np.polymul(num_c, num_g))
+    return float(np.abs(np.roots(char)).max())
+
+
+def test_loop_margins_are_those_of_the_implemented_pid():
+    model = MOTORS.motors[0].model
+    for rule in ("simc", "zn"):
+        gains = tune(rule, model, PERIOD).gains
+        gm, _ = loop_margins(model, gains, PERIOD, 1)
+        assert pid_loop_radius(model, gains, 0.97 * gm) < 1.0 < pid_loop_radius(model, gains, 1.03 * gm), rule
+    assert loop_margins(model, tune("simc", model, PERIOD).gains, PERIOD)[0] > 2.0
+    assert loop_margins(model, tune("zn", model, PERIOD).gains, PERIOD)[0] < 1.5, "ZN is near its limit"
+
+
+def test_simc_slows_with_tau_c():
     model = MOTORS.motors[0].model
     tight, loose = simc(model, PERIOD, tau_c=0.0075), simc(model, PERIOD, tau_c=0.05)
     assert loose.gains.kp < tight.gains.kp and loose.gains.ki < tight.gains.ki
-    ku, _ = ultimate_gain(model, PERIOD, 1)
-    assert tight.gains.kp < ku / 1.4, "SIMC's tight tuning keeps a gain margin"
+    assert loop_margins(model, loose.gains, PERIOD)[0] > loop_margins(model, tight.gains, PERIOD)[0]
     with pytest.raises(ValueError, match="rule"):
         tune("imc", model, PERIOD)
     with pytest.raises(ValueError, match="real stable poles"):
@@ -140,3 +165,42 @@ def test_step_responses_rank_the_rules_as_their_designs_promise():
     assert zn.overshoot > 40.0 > sc.overshoot > paper.overshoot, (zn.overshoot, sc.overshoot, paper.overshoot)
     for r in (zn, sc, paper):
         assert abs(r.steady_state_error) < RES and np.isfinite(r.settling_time)
+
+
+def test_a_sweep_with_late_samples_is_fitted_with_the_holds_it_had():
+    """Every 20th sample 2 ms late (the voltage held that much longer), as on DDS under load."""
+    truth = MotorModel(a=34.92, b=0.07, c=37.69)
+    chirp = StudyConfig().unloaded
+    late = np.where(np.arange(int(round((chirp.duration + 2 * chirp.settle) / PERIOD))) % 20 == 19, 0.002, 0.0)
+    times = np.concatenate([[0.0], np.cumsum(PERIOD + late)[:-1]])
+    volts = chirp_voltage(chirp, times - chirp.settle)
+    fine = np.arange(0.0, times[-1] + PERIOD, 1e-4)
+    held = volts[np.searchsorted(times, fine, side="right") - 1]
+    _, theta, _ = signal.lsim(signal.lti([truth.c], [1.0, truth.a, truth.b]), held, fine, interp=False)
+    angle = quantise(np.interp(times, fine, theta), RES)
+    fit = fit_motor_model(Sweep(0, times, volts, angle))
+    assert fit.model.a == pytest.approx(truth.a, rel=0.01) and fit.model.c == pytest.approx(truth.c, rel=0.01)
+    with pytest.raises(ValueError, match="increase"):
+        fit_motor_model(Sweep(0, times[::-1], volts, angle))
+
+
+def test_a_known_input_delay_is_modelled():
+    """Commands landing 2 ms after their sample (lsim of the shifted voltage): with the delay given the fit is
+    within 1 %, without it a and c come out biased.
+    """
+    truth = MotorModel(a=34.92, b=0.07, c=37.69)
+    chirp = StudyConfig().unloaded
+    step, lag = 50, 20  # 0.1 ms grid: a sample every 50 points, its command 20 points (2 ms) later
+    n = int(round((chirp.duration + 2 * chirp.settle) / PERIOD))
+    times = np.arange(n) * PERIOD
+    volts = chirp_voltage(chirp, times - chirp.settle)
+    index = (np.arange(n * step) - lag) // step  # which sample's command holds at each grid point
+    drive = np.where(index >= 0, volts[np.maximum(index, 0)], 0.0)
+    _, theta, _ = signal.lsim(signal.lti([truth.c], [1.0, truth.a, truth.b]), drive, np.arange(n * step) * 1e-4,
+                              interp=False)
+    sweep = Sweep(0, times, volts, quantise(theta[::step], RES))
+    known, ignored = fit_motor_model(sweep, input_delay=0.002), fit_motor_model(sweep)
+    assert known.model.a == pytest.approx(truth.a, rel=0.01) and known.model.c == pytest.approx(truth.c, rel=0.01)
+    assert abs(ignored.model.c / truth.c - 1) > 2 * abs(known.model.c / truth.c - 1)
+    with pytest.raises(ValueError, match="input_delay"):
+        fit_motor_model(sweep, input_delay=0.01)

@@ -29,8 +29,8 @@ class PlantIO:
             raise ValueError(f"period {period} s must be a multiple of the plant's step {plant.config.dt} s")
         self.period = period
 
-    def read(self) -> np.ndarray:
-        return self.plant.encoder()
+    def read(self) -> tuple[float, np.ndarray]:
+        return self.plant.time, self.plant.encoder()
 
     def apply(self, voltage: np.ndarray) -> None:
         self.plant.step(voltage, self.steps)
@@ -69,17 +69,17 @@ def step_response(config: PlantConfig, motor: int, gains: PidGains, step: float 
     """Step ``motor`` (0-based) by ``step`` [rad] from home under a continuous PID of ``gains`` at ``period``; the
     other motors hold with ``hold`` (default: the same gains).
     """
-    params = PidParams(kp=gains.kp, ki=gains.ki, kd=gains.kd, rate_hz=1.0 / period)
+    params = PidParams.from_gains(gains, rate_hz=1.0 / period)
     loops = [PositionLoop(params if hold is None or i == motor else hold, LoopParams()) for i in range(6)]
     with HexaPlant(config) as plant:
         io = PlantIO(plant, period)
         target = plant.home_angles.copy()
-        start = io.read()[motor]
+        start = io.read()[1][motor]
         target[motor] = start + step
         n = int(round(seconds / period))
         angle = np.empty(n)
         for k in range(n):
-            enc = io.read()
+            _, enc = io.read()
             angle[k] = enc[motor] - start
             io.apply(np.array([lp.update(k * period, target[i], enc[i], period) for i, lp in enumerate(loops)]))
     t = np.arange(n) * period

@@ -46,6 +46,13 @@ class PidParams:
         if self.voltage_limit <= 0.0:
             raise ValueError(f"voltage_limit must be > 0 V, got {self.voltage_limit}")
 
+    @classmethod
+    def from_gains(cls, gains, **overrides) -> "PidParams":
+        """Parameters with kp, ki, kd of ``gains`` (a hexa_description PidGains: Table 2's, or tuned) and the rest
+        from ``overrides`` or the defaults.
+        """
+        return cls(kp=gains.kp, ki=gains.ki, kd=gains.kd, **overrides)
+
 
 class Pid:
     """State of one PID loop. ``update`` is called once per control period with the measured angle."""
@@ -68,10 +75,7 @@ class Pid:
         if not dt > 0.0:
             raise ValueError(f"require dt > 0 s, got {dt}")
         p = self.params
-        if self._prev_meas is not None:
-            tau = 1.0 / (2.0 * math.pi * p.derivative_cutoff_hz)
-            self._dmeas += dt / (dt + tau) * ((measurement - self._prev_meas) / dt - self._dmeas)
-        self._prev_meas = measurement
+        self._filter(measurement, dt)
         error = reference - measurement
         raw = p.kp * error + self.integral + p.kd * (reference_velocity - self._dmeas) + p.kff * reference_velocity
         out = min(max(raw, -p.voltage_limit), p.voltage_limit)
@@ -80,6 +84,25 @@ class Pid:
             self.integral = min(max(self.integral + p.ki * error * dt, -p.integral_limit), p.integral_limit)
         self._last = (error, reference_velocity, raw)
         return out
+
+    def _filter(self, measurement: float, dt: float) -> None:
+        if self._prev_meas is not None:
+            tau = 1.0 / (2.0 * math.pi * self.params.derivative_cutoff_hz)
+            self._dmeas += dt / (dt + tau) * ((measurement - self._prev_meas) / dt - self._dmeas)
+        self._prev_meas = measurement
+
+    def observe(self, measurement: float, dt: float) -> None:
+        """Track the measured velocity [rad/s] without commanding (a loop that is stopped keeps its derivative
+        filter current, so it restarts without a derivative transient).
+        """
+        if not (math.isfinite(measurement) and dt > 0.0):
+            raise ValueError(f"need a finite measurement and dt > 0 s, got {measurement}, {dt}")
+        self._filter(measurement, dt)
+
+    def reset_integral(self, value: float = 0.0) -> None:
+        """Set the integral [V] (clamped), forgetting the last output (no bumpless re-seed from it)."""
+        self.integral = min(max(value, -self.params.integral_limit), self.params.integral_limit)
+        self._last = None
 
     def set_params(self, params: PidParams) -> None:
         """Change parameters without a bump: the integral is re-seeded so the last output is unchanged."""

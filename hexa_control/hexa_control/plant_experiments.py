@@ -16,6 +16,8 @@ from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment
 from hexa_sim.plant import GRAVITY, HexaPlant, PlantConfig
 
+from .pid import PidParams
+from .position_loop import LoopParams, PositionLoop
 from .trajectory import Helix, HelixParams
 
 __all__ = ["ContactPoint", "DriftTrace", "helix_references", "measure_contact", "settle_stop_drift", "tool_weight",
@@ -103,33 +105,30 @@ class DriftTrace:
 
 def settle_stop_drift(config: PlantConfig, seconds: float = 3.0, kinematics: HexaKinematics | None = None
                       ) -> DriftTrace:
-    """The paper's normal PID on motor 3 (Section III.B): a PID (kp 20 V/rad, ki 100 V/(rad s), kd 0.5 V s/rad on
-    the speed, not Table 2's: those stick in the gearbox friction a few counts short) drives it to its home angle
-    until within one encoder count and at rest, then stops (0 V). The other five hold their arms (PD with velocity
-    feedforward) while the plate sways 20 mm in x (period 4 s), so the arms' coupling, gravity and backlash act on
-    the stopped motor.
+    """The paper's normal PID on motor 3 (Section III.B): :class:`~.position_loop.PositionLoop` in mode settle_stop
+    (kp 20 V/rad, ki 100 V/(rad s), kd 0.5 V s/rad, not Table 2's: those stick in the gearbox friction a few counts
+    short) drives it to its home angle until within one encoder count for 50 ms, then stops (0 V). The other five
+    hold their arms (PD with velocity feedforward) while the plate sways 20 mm in x (period 4 s), so the arms'
+    coupling, gravity and backlash act on the stopped motor.
     """
     kin = kinematics or HexaKinematics()
     with HexaPlant(config) as p:
         dt, res, target = p.config.dt, p.encoder_resolution, p.home_angles[2]
+        loop = PositionLoop(PidParams(kp=20.0, ki=100.0, kd=0.5, rate_hz=1.0 / dt),
+                            LoopParams(mode="settle_stop", tolerance=1.01 * res, settle_time=0.05))
         t = np.arange(0.0, seconds, dt)
         poses = np.tile(np.asarray(p.geometry.home_pose, dtype=float), (len(t), 1))
         poses[:, 0] = 0.02 * np.sin(2 * math.pi * t / 4.0)
         refs = kin.inverse(poses)
         refs[:, 2] = target
         rates = np.gradient(refs, dt, axis=0)
-        integral, stop_time, error = 0.0, math.inf, np.empty(len(t))
+        stop_time, error = math.inf, np.empty(len(t))
         for k in range(len(t)):
             enc = p.encoder()
             v = 14.5 * (refs[k] - enc) + 0.5 * (rates[k] - p.rotor_velocity) + 0.93 * rates[k]
-            e = target - enc[2]
-            if stop_time == math.inf:
-                integral += e * dt
-                v[2] = 20.0 * e + 100.0 * integral - 0.5 * p.rotor_velocity[2]
-                if abs(e) <= 1.01 * res and abs(p.rotor_velocity[2]) < 0.05:
-                    stop_time = t[k]
-            else:
-                v[2] = 0.0
+            v[2] = loop.update(t[k], target, enc[2], dt)
+            if stop_time == math.inf and loop.phase == "stopped":
+                stop_time = t[k]
             p.step(v)
             error[k] = p.rotor_angle[2] - target
         return DriftTrace(time=t, error=error, stop_time=stop_time, resolution=res)

@@ -110,7 +110,7 @@ def run_helix(mode: str, gains: list[PidParams] | None = None, loop: LoopParams 
     kin = kinematics or HexaKinematics()
     motors = load_motors()
     if gains is None:
-        gains = [PidParams(kp=m.pid.kp, ki=m.pid.ki, kd=m.pid.kd, kff=m.model.a / m.model.c) for m in motors.motors]
+        gains = [PidParams.from_gains(m.pid, kff=m.model.a / m.model.c) for m in motors.motors]
     loop = replace(loop or LoopParams(**encoder_defaults(motors.encoder_resolution)), mode=mode)
     loops = [PositionLoop(g, loop) for g in gains]
     with HexaPlant(exp.plant) as plant:
@@ -132,7 +132,7 @@ def run_helix(mode: str, gains: list[PidParams] | None = None, loop: LoopParams 
             for i, lp in enumerate(loops):
                 ref = extrapolate(refs[j, i], r_rates[j, i], r_stamps[j], t[k], gains[i].reference_timeout)
                 volt[k, i] = lp.update(t[k], ref, enc[k, i], period, r_rates[j, i])
-                phase[k, i] = PHASES.index(lp.state.phase)
+                phase[k, i] = PHASES.index(lp.phase)
             plant.step(volt[k], substeps)
     return HelixRun(mode=mode, time=t, desired=desired, encoder=enc, rotor=rotor, arm=arm, voltage=volt,
                     phase=phase, start=exp.hold, end=exp.hold + helix.duration,

@@ -38,7 +38,7 @@ def run_helix_graph(mode: str, gains: list[PidParams], loop: LoopParams, experim
     params = {"hexa_trajectory": {"radius": helix.radius, "rise": helix.rise, "period": helix.period,
                                   "turns": helix.turns, "ramp": helix.ramp, "start_delay": start_delay,
                                   "rate_hz": exp.reference_rate_hz}}
-    loop_params = {k: v for k, v in asdict(loop).items()} | {"mode": mode}
+    loop_params = asdict(loop) | {"mode": mode}
     for i, g in enumerate(gains):
         params[f"motor_{i + 1}_pid"] = {"kp": g.kp, "ki": g.ki, "kd": g.kd, "kff": g.kff,
                                         "rate_hz": exp.control_rate_hz, **loop_params}

@@ -14,7 +14,7 @@
 OUR CHOICES where the paper is silent: the reached-test (tolerance held for ``settle_time``), the new-target test
 (the reference moved beyond the tolerance), 0 V while stopped, and what a new loop starts from: by default
 (``resume_integral``) the integral the last loop ended with, which holds the arm's static load (gravity, friction),
-so a loop does not start by sliding back until its integral rebuilt; the derivative filter starts afresh. With
+so a loop does not start by sliding back until its integral rebuilt; the derivative filter runs on while stopped. With
 ``resume_integral`` false each loop starts from 0 (measured on the helix: double-loop MSE 2-3x higher, settle-stop
 hardly changed). A loop tracks the moving reference with its velocity feedforward, the same PID as ``continuous``.
 """
@@ -105,13 +105,23 @@ class PositionLoop:
             self.loops += 1
 
     @property
+    def phase(self) -> str:
+        """'tracking' (continuous), 'driving' or 'stopped'."""
+        return self._phase
+
+    @property
     def state(self) -> LoopState:
         return LoopState(self.params.mode, self._phase, self._loop, self._target, self.loops, self.corrections)
 
     def set_params(self, pid: PidParams | None = None, loop: LoopParams | None = None) -> None:
-        """New gains (bumpless, see :meth:`Pid.set_params`) and/or loop parameters; a new mode starts afresh."""
+        """New gains (bumpless while driving, see :meth:`Pid.set_params`; while stopped the integral a next loop
+        resumes is kept) and/or loop parameters; a new mode starts afresh.
+        """
         if pid is not None:
+            integral = self.pid.integral
             self.pid.set_params(pid)
+            if self._phase == "stopped":
+                self.pid.reset_integral(integral)
         if loop is not None:
             mode_changed = loop.mode != self.params.mode
             self.params = loop
@@ -119,10 +129,8 @@ class PositionLoop:
                 self.reset()
 
     def _start_loop(self, loop: int) -> None:
-        integral = self.pid.integral
-        self.pid.reset()
-        if self.params.resume_integral:
-            self.pid.integral = integral
+        """A new loop: the derivative filter runs on (it is fed while stopped), the integral resumes or is 0."""
+        self.pid.reset_integral(self.pid.integral if self.params.resume_integral else 0.0)
         self._phase, self._loop, self._within_since = "driving", loop, None
         self.loops += 1
         self.corrections += loop > 1
@@ -130,11 +138,12 @@ class PositionLoop:
     def update(self, t: float, reference: float, measurement: float, dt: float,
                reference_velocity: float = 0.0) -> float:
         """Voltage [V] at time t [s] for the reference [rad] and the measured angle [rad]; dt [s] since the last
-        update. Non-finite inputs raise ValueError (from the PID) and change nothing.
+        update. Non-finite inputs or dt <= 0 raise ValueError and change nothing.
         """
-        if not (math.isfinite(t) and math.isfinite(reference) and math.isfinite(measurement)):
-            raise ValueError(f"position loop inputs must be finite: t {t}, reference {reference}, "
-                             f"measurement {measurement}")
+        if not (math.isfinite(t) and math.isfinite(reference) and math.isfinite(measurement)
+                and math.isfinite(reference_velocity) and dt > 0.0):
+            raise ValueError(f"position loop inputs must be finite and dt > 0: t {t}, reference {reference}, "
+                             f"measurement {measurement}, reference velocity {reference_velocity}, dt {dt}")
         p = self.params
         if self._phase == "stopped":
             if abs(reference - self._target) > p.tolerance:  # a new target: the first loop towards it
@@ -144,6 +153,7 @@ class PositionLoop:
                 if abs(self._target - measurement) > p.recheck_threshold:
                     self._start_loop(2)
             if self._phase == "stopped":
+                self.pid.observe(measurement, dt)
                 return 0.0
         out = self.pid.update(reference, measurement, dt, reference_velocity)
         if self._phase == "driving":

@@ -20,9 +20,10 @@ from .pid import PidParams
 from .position_experiment import HelixRun, PositionExperiment, run_helix
 from .position_loop import MODES
 from .sysid import ChirpParams, Identification, Sweep
-from .tuning import RULES, Tuning, tune
+from .tuning import DEFAULT_TAU_C, RULES, Tuning, loop_margins, tune
 
-__all__ = ["StudyConfig", "StudyResult", "format_tables", "helix_gains", "run_study", "write_report"]
+__all__ = ["StudyConfig", "StudyResult", "format_tables", "helix_gains", "run_study", "study_gains", "write_csv",
+           "write_report"]
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,7 @@ class StudyConfig:
     assembled: ChirpParams = field(default_factory=lambda: ChirpParams(amplitude=3.0, hold_gain=20.0, f_start=1.0,
                                                                        f_end=10.0))
     rule: str = "simc"
-    tau_c: float = 0.02
+    tau_c: float = DEFAULT_TAU_C
     delay_samples: int = 1
     step: float = 0.1
     helix: PositionExperiment = field(default_factory=PositionExperiment)
@@ -55,6 +56,7 @@ class StudyResult:
     table2: tuple[PidGains, ...]                  # the paper's gains
     tunings: dict[str, list[Tuning]]              # rule -> per motor, from the unloaded identification
     steps: dict[str, list[StepResponse]]          # "table2" and each rule -> per motor
+    margins: dict[str, list[tuple[float, float]]]  # as steps: (gain margin, phase margin [deg]) on the model
     gains: list[PidParams]                        # the helix's
     helix: dict[str, HelixRun] = field(default_factory=dict)
 
@@ -63,8 +65,16 @@ def helix_gains(models: list[MotorModel], gains: list[PidGains], period: float) 
     """PID parameters for the helix: the tuned gains, kff = a/c of the identified model (eq. 24's steady speed),
     the loops' rate.
     """
-    return [PidParams(kp=g.kp, ki=g.ki, kd=g.kd, kff=m.a / m.c, rate_hz=1.0 / period)
-            for m, g in zip(models, gains, strict=True)]
+    return [PidParams.from_gains(g, kff=m.a / m.c, rate_hz=1.0 / period) for m, g in zip(models, gains, strict=True)]
+
+
+def study_gains(models: list[MotorModel], config: StudyConfig | None = None) -> list[PidParams]:
+    """The helix's PID parameters for ``models`` by the study's rule (what run_study uses on its identified models;
+    tests and benchmarks call it on Table 1's).
+    """
+    cfg = config or StudyConfig()
+    return helix_gains(models, [tune(cfg.rule, m, cfg.period, cfg.tau_c, cfg.delay_samples).gains for m in models],
+                       cfg.period)
 
 
 def run_study(config: StudyConfig | None = None, progress=print) -> StudyResult:
@@ -72,7 +82,7 @@ def run_study(config: StudyConfig | None = None, progress=print) -> StudyResult:
     cfg = config or StudyConfig()
     motors = load_motors()
     table2 = [m.pid for m in motors.motors]
-    hold = PidParams(kp=table2[0].kp, ki=table2[0].ki, kd=table2[0].kd, rate_hz=1.0 / cfg.period)
+    hold = PidParams.from_gains(table2[0], rate_hz=1.0 / cfg.period)
     unloaded_plant = PlantConfig(mechanism="rotors_only", ft_noise_scale=0.0)
     with HexaPlant(unloaded_plant) as plant:
         truth = plant.motors.models()
@@ -88,8 +98,12 @@ def run_study(config: StudyConfig | None = None, progress=print) -> StudyResult:
     for rule in RULES:
         steps[rule] = [step_response(plant, i, tunings[rule][i].gains, cfg.step, period=cfg.period) for i in range(6)]
     gains = helix_gains(models, [t.gains for t in tunings[cfg.rule]], cfg.period)
+    sets = {"table2": table2, **{rule: [t.gains for t in tunings[rule]] for rule in RULES}}
+    margins = {name: [loop_margins(m, g, cfg.period, cfg.delay_samples) for m, g in zip(models, gs, strict=True)]
+               for name, gs in sets.items()}
     result = StudyResult(truth=truth, table1=tuple(m.model for m in motors.motors), unloaded=unloaded,
-                         assembled=assembled, table2=tuple(table2), tunings=tunings, steps=steps, gains=gains)
+                         assembled=assembled, table2=tuple(table2), tunings=tunings, steps=steps, margins=margins,
+                         gains=gains)
     kin = HexaKinematics()
     for mode in cfg.modes:
         progress(f"helix in mode {mode} ...")
@@ -97,7 +111,7 @@ def run_study(config: StudyConfig | None = None, progress=print) -> StudyResult:
     return result
 
 
-def _write_csv(path: Path, header: list[str], rows) -> None:
+def write_csv(path: Path, header: list[str], rows) -> None:
     with path.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
@@ -114,20 +128,22 @@ def write_report(result: StudyResult, folder: Path) -> list[Path]:
         u, a = result.unloaded[i][1], result.assembled[i][1]
         t, p = result.truth[i], result.table1[i]
         rows.append([i + 1, t.a, t.b, t.c, p.a, p.b, p.c, u.model.a, u.model.b, u.model.c, u.friction + u.load,
-                     u.fit_percent, a.model.a, a.model.b, a.model.c, a.friction, a.load, a.fit_percent])
-    _write_csv(path, ["motor", "true_a", "true_b", "true_c", "table1_a", "table1_b", "table1_c", "unloaded_a",
-                      "unloaded_b", "unloaded_c", "unloaded_friction_plus_load_V", "unloaded_fit_percent",
-                      "assembled_a", "assembled_b", "assembled_c", "assembled_friction_V", "assembled_load_V",
-                      "assembled_fit_percent"], rows)
+                     u.fit_percent, u.residual_rms, a.model.a, a.model.b, a.model.c, a.friction, a.load,
+                     a.fit_percent, a.residual_rms])
+    write_csv(path, ["motor", "true_a", "true_b", "true_c", "table1_a", "table1_b", "table1_c", "unloaded_a",
+                     "unloaded_b", "unloaded_c", "unloaded_friction_plus_load_V", "unloaded_fit_percent",
+                     "unloaded_residual_rms_rad", "assembled_a", "assembled_b", "assembled_c", "assembled_friction_V",
+                     "assembled_load_V", "assembled_fit_percent", "assembled_residual_rms_rad"], rows)
     out.append(path)
     path = folder / "position_table2_gains.csv"
     rows = []
     for name, responses in result.steps.items():
         for i, r in enumerate(responses):
             g = result.table2[i] if name == "table2" else result.tunings[name][i].gains
-            rows.append([name, i + 1, g.kp, g.ki, g.kd, r.overshoot, r.settling_time, r.steady_state_error])
-    _write_csv(path, ["gains", "motor", "kp", "ki", "kd", "overshoot_percent", "settling_time_s",
-                      "steady_state_error_rad"], rows)
+            gm, pm = result.margins[name][i]
+            rows.append([name, i + 1, g.kp, g.ki, g.kd, gm, pm, r.overshoot, r.settling_time, r.steady_state_error])
+    write_csv(path, ["gains", "motor", "kp", "ki", "kd", "gain_margin", "phase_margin_deg", "overshoot_percent",
+                     "settling_time_s", "steady_state_error_rad"], rows)
     out.append(path)
     path = folder / "position_table3.csv"
     rows = []
@@ -135,7 +151,7 @@ def write_report(result: StudyResult, folder: Path) -> list[Path]:
         tab = run.table()
         for i in range(6):
             rows.append([mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], run.loops[i], run.corrections[i]])
-    _write_csv(path, ["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "loops", "corrections"], rows)
+    write_csv(path, ["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "loops", "corrections"], rows)
     out.append(path)
     figures = {"position_sysid.png": lambda p: report.plot_sysid(p, {"unloaded": result.unloaded,
                                                                      "assembled": result.assembled}),
@@ -150,20 +166,24 @@ def write_report(result: StudyResult, folder: Path) -> list[Path]:
 def format_tables(result: StudyResult) -> str:
     """Tables 1-3 analogues as text."""
     lines = ["Table 1 analogue: eq. (24) per motor, the plant's unloaded truth (= Table 1) vs identified",
-             "motor   true a    true c  | unloaded a (err)      c (err)       fit  | assembled a     c     b     fit"]
+             "motor   true a    true c  | unloaded a (err)      c (err)       b    fit  residual | assembled a     c"
+             "     b     fit  residual [rad]"]
     for i in range(6):
         t, u, a = result.truth[i], result.unloaded[i][1], result.assembled[i][1]
         lines.append(f"{i + 1:5d} {t.a:8.2f} {t.c:8.2f}  | {u.model.a:8.2f} ({100 * (u.model.a / t.a - 1):+5.1f}%) "
-                     f"{u.model.c:7.2f} ({100 * (u.model.c / t.c - 1):+5.1f}%) {u.fit_percent:6.1f}% | "
-                     f"{a.model.a:7.2f} {a.model.c:6.2f} {a.model.b:6.1f} {a.fit_percent:6.1f}%")
+                     f"{u.model.c:7.2f} ({100 * (u.model.c / t.c - 1):+5.1f}%) {u.model.b:6.3f} {u.fit_percent:6.2f}% "
+                     f"{u.residual_rms:8.5f} | {a.model.a:7.2f} {a.model.c:6.2f} {a.model.b:6.1f} "
+                     f"{a.fit_percent:6.1f}% {a.residual_rms:8.5f}")
     lines += ["", "Table 2 analogue: gains [V/rad, V/(rad s), V s/rad] and 0.1 rad step responses on the robot",
-              "gains    motor      kp        ki      kd   overshoot  settling(5%)  ss error [counts]"]
+              "(margins of the sampled loop with one period of delay, on the identified unloaded model)",
+              "gains    motor      kp        ki      kd    GM     PM   overshoot  settling(5%)  ss error [counts]"]
     res = load_motors().encoder_resolution
     for name, responses in result.steps.items():
         for i, r in enumerate(responses):
             g = result.table2[i] if name == "table2" else result.tunings[name][i].gains
-            lines.append(f"{name:7s} {i + 1:5d} {g.kp:9.2f} {g.ki:9.2f} {g.kd:7.3f} {r.overshoot:9.1f}% "
-                         f"{r.settling_time:10.3f} s {r.steady_state_error / res:12.2f}")
+            gm, pm = result.margins[name][i]
+            lines.append(f"{name:7s} {i + 1:5d} {g.kp:9.2f} {g.ki:9.2f} {g.kd:7.3f} {gm:5.2f} {pm:5.1f} "
+                         f"{r.overshoot:9.1f}% {r.settling_time:10.3f} s {r.steady_state_error / res:12.2f}")
     lines += ["", "Table 3 analogue: helix, encoder angle vs desired; MSE [deg^2], MAE [deg], NRMSE = RMSE / range",
               "mode          motor      MSE       MAE     NRMSE   corrections"]
     for mode, run in result.helix.items():

@@ -34,13 +34,14 @@ __all__ = ["ChirpParams", "Identification", "MotorIO", "Sweep", "chirp_voltage",
 
 
 class MotorIO(Protocol):
-    """A robot seen as the motor loops see it: six voltages [V] held for one ``period`` [s], six encoder angles
-    [rad].
+    """A robot seen as the motor loops see it: ``read()`` waits for the next measurement and gives its time [s]
+    and the six encoder angles [rad]; ``apply(voltages)`` commands six voltages [V], held until the next command;
+    measurements come every ``period`` [s] (nominally: a real robot's may be late).
     """
 
     period: float
 
-    def read(self) -> np.ndarray: ...
+    def read(self) -> tuple[float, np.ndarray]: ...
 
     def apply(self, voltage: np.ndarray) -> None: ...
 
@@ -93,18 +94,18 @@ def record_sweep(io: MotorIO, motor: int, params: ChirpParams, hold: PidParams) 
     """Sweep ``motor`` (0-based) while the others hold their start angles with a PID of ``hold`` gains."""
     if not 0 <= motor < 6:
         raise ValueError(f"motor index must be 0..5, got {motor}")
-    start = io.read()
+    t0, start = io.read()
     holds = [Pid(hold) for _ in range(6)]
     n = int(round((params.duration + 2 * params.settle) / io.period))
-    t = np.arange(n) * io.period
-    chirp = chirp_voltage(params, t - params.settle)
-    volt, angle = np.empty(n), np.empty(n)
+    t, volt, angle = np.empty(n), np.empty(n), np.empty(n)
+    last = t0 - io.period
     for k in range(n):
-        enc = io.read()
-        v = np.array([holds[i].update(start[i], enc[i], io.period) for i in range(6)])
-        v[motor] = chirp[k] + params.hold_gain * (start[motor] - enc[motor])
+        now, enc = io.read()
+        dt = max(now - last, 1e-6)
+        v = np.array([holds[i].update(start[i], enc[i], dt) for i in range(6)])
+        v[motor] = chirp_voltage(params, now - t0 - params.settle) + params.hold_gain * (start[motor] - enc[motor])
         io.apply(v)
-        volt[k], angle[k] = v[motor], enc[motor]
+        t[k], volt[k], angle[k], last = now - t0, v[motor], enc[motor], now
     return Sweep(motor=motor, time=t, voltage=volt, angle=angle)
 
 
@@ -133,71 +134,111 @@ def sweep_from_log(motor: int, state_times: np.ndarray, angles: np.ndarray, comm
 @dataclass(frozen=True)
 class Identification:
     """A fit of eq. (24): the model; the constant load [V] and the Coulomb friction [V] (0 when not fitted) as
-    voltages at the motor; the fit [%] (100 (1 - |y - y_hat| / |y - mean y|), the System Identification Toolbox's
-    figure); the residual's RMS [rad]; the simulated response (N,) [rad].
+    voltages at the motor; the input delay [s] assumed from a sample to its command taking effect; the fit [%]
+    (100 (1 - |y - y_hat| / |y - mean y|), the System Identification Toolbox's figure); the residual's RMS [rad];
+    the simulated response (N,) [rad].
     """
 
     model: MotorModel
     load: float
     friction: float
+    delay: float
     fit_percent: float
     residual_rms: float
     response: np.ndarray
 
 
 @njit(cache=True)
-def _respond(ad: np.ndarray, bd: np.ndarray, f: float, d: float, friction_velocity: float,
-             voltage: np.ndarray) -> np.ndarray:
+def _respond(phi: np.ndarray, gamma_new: np.ndarray, gamma_old: np.ndarray, which: np.ndarray, f: float, d: float,
+             friction_velocity: float, voltage: np.ndarray) -> np.ndarray:
     out = np.empty(len(voltage))
     x1 = x2 = 0.0
+    u_old = 0.0
     for k in range(len(voltage)):
         out[k] = x1
         u = voltage[k] - d - f * math.tanh(x2 / friction_velocity)
-        x1, x2 = ad[0, 0] * x1 + ad[0, 1] * x2 + bd[0] * u, ad[1, 0] * x1 + ad[1, 1] * x2 + bd[1] * u
+        a, g, h = phi[which[k]], gamma_new[which[k]], gamma_old[which[k]]
+        x1, x2 = (a[0, 0] * x1 + a[0, 1] * x2 + g[0] * u + h[0] * u_old,
+                  a[1, 0] * x1 + a[1, 1] * x2 + g[1] * u + h[1] * u_old)
+        u_old = u
     return out
 
 
-def _simulate(theta: np.ndarray, period: float, voltage: np.ndarray, friction_velocity: float) -> np.ndarray:
-    """Response [rad] of eq. (24) to ``voltage`` held per sample, from rest at 0, less a constant load d [V] and a
-    Coulomb voltage f sgn(theta') (smoothed by tanh over ``friction_velocity`` [rad/s]); numba, as the fit calls it
-    a few hundred times.
+def _holds(time: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How long each sample's voltage is held [s] (the step to the next sample; the last repeats the median),
+    rounded to 0.1 ms so that few distinct holds need a discretisation: (distinct holds, index of each sample's).
     """
-    a, b, c, f, d = theta
-    ad, bd, *_ = signal.cont2discrete((np.array([[0.0, 1.0], [-b, -a]]), np.array([[0.0], [c]]),
-                                       np.eye(2), np.zeros((2, 1))), period, method="zoh")
-    return _respond(ad, bd.ravel(), f, d, friction_velocity, np.ascontiguousarray(voltage, dtype=float))
+    steps = np.diff(time)
+    steps = np.append(steps, np.median(steps))
+    return np.unique(np.round(steps, 4), return_inverse=True)
 
 
-def fit_motor_model(sweep: Sweep, friction: bool = True, friction_velocity: float = 0.02) -> Identification:
-    """Fit (a, b, c) of eq. (24) to a sweep and, with ``friction`` (OUR ADDITION), a Coulomb voltage f and a constant
-    load d [V] (gravity, the pull of the held arms); ``friction=False`` fits the paper's model alone. Starts from
-    three guesses (a = 10, 30, 100 /s with c = a: about one rad/s per volt) and keeps the best. Raises ValueError
-    for a sweep that cannot be fitted.
+def _zoh(system, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    if dt <= 1e-9:
+        return np.eye(2), np.zeros(2)
+    ad, bd, *_ = signal.cont2discrete(system, dt, method="zoh")
+    return ad, bd.ravel()
+
+
+def _simulate(theta: np.ndarray, holds: tuple[np.ndarray, np.ndarray], voltage: np.ndarray,
+              friction_velocity: float) -> np.ndarray:
+    """Response [rad] of eq. (24) to ``voltage``, from rest at 0, less a constant load d [V] and a Coulomb voltage
+    f sgn(theta') (smoothed by tanh over ``friction_velocity`` [rad/s]). Sample k's voltage takes effect a delay
+    tau after the sample and holds until tau after the next (the modified z-transform of a delayed zero-order
+    hold), each sample for its own ``holds``; numba, as the fit calls it a few hundred times.
     """
-    period = float(np.median(np.diff(sweep.time)))
+    a, b, c, f, d, tau = theta
+    distinct, which = holds
+    system = (np.array([[0.0, 1.0], [-b, -a]]), np.array([[0.0], [c]]), np.eye(2), np.zeros((2, 1)))
+    phi, new, old = [], [], []
+    for h in distinct:
+        delay = min(tau, h)
+        phi_rest, gamma_rest = _zoh(system, h - delay)  # from tau to the next sample: the new voltage
+        phi_delay, gamma_delay = _zoh(system, delay)     # from the sample to tau: still the old one
+        phi.append(phi_rest @ phi_delay)
+        new.append(gamma_rest)
+        old.append(phi_rest @ gamma_delay)
+    return _respond(np.array(phi), np.array(new), np.array(old), which, f, d, friction_velocity,
+                    np.ascontiguousarray(voltage, dtype=float))
+
+
+def fit_motor_model(sweep: Sweep, friction: bool = True, input_delay: float = 0.0,
+                    friction_velocity: float = 0.02) -> Identification:
+    """Fit (a, b, c) of eq. (24) to a sweep and, with ``friction`` (OUR ADDITION), a Coulomb voltage f and a
+    constant load d [V] (gravity, the pull of the held arms); ``friction=False`` fits the paper's model alone.
+    ``input_delay`` [s] is how long after a sample its command takes effect (transport and computation, MATLAB's
+    InputDelay): given, not fitted, because it trades off against a and c (fitted, it wandered by a quarter period
+    on exact data). Starts from three guesses (a = 10, 30, 100 /s with c = a: about one rad/s per volt) and keeps
+    the best. Raises ValueError for a sweep that cannot be fitted.
+    """
     y = sweep.angle - sweep.angle[0]
     if len(y) < 20 or not np.all(np.isfinite(sweep.voltage)) or not np.all(np.isfinite(y)):
         raise ValueError(f"a sweep needs at least 20 finite samples, got {len(y)}")
+    if np.any(np.diff(sweep.time) <= 0):
+        raise ValueError("sweep times must increase")
     if np.ptp(y) == 0.0:
         raise ValueError("the motor did not move during the sweep: nothing to identify")
+    holds = _holds(sweep.time)
+    if not 0.0 <= input_delay <= holds[0].min():
+        raise ValueError(f"input_delay must be in [0, {holds[0].min()}] s (the shortest hold), got {input_delay}")
     free = [0, 1, 2, 3, 4] if friction else [0, 1, 2]
     lower = np.array([1e-3, 0.0, 1e-3, 0.0, -12.0])[free]
     upper = np.array([1e4, 1e3, 1e4, 12.0, 12.0])[free]
 
     def full(p) -> np.ndarray:
-        theta = np.zeros(5)
+        theta = np.array([0.0, 0.0, 0.0, 0.0, 0.0, input_delay])
         theta[free] = p
         return theta
 
     def residual(p) -> np.ndarray:
-        return _simulate(full(p), period, sweep.voltage, friction_velocity) - y
+        return _simulate(full(p), holds, sweep.voltage, friction_velocity) - y
 
-    best = min((least_squares(residual, np.array([a, 0.0, a, 0.3, 0.0])[free], bounds=(lower, upper), x_scale="jac")
-                for a in (10.0, 30.0, 100.0)), key=lambda sol: sol.cost)
+    best = min((least_squares(residual, np.array([a, 0.0, a, 0.3, 0.0])[free], bounds=(lower, upper),
+                              x_scale="jac") for a in (10.0, 30.0, 100.0)), key=lambda sol: sol.cost)
     theta = full(best.x)
-    response = _simulate(theta, period, sweep.voltage, friction_velocity)
+    response = _simulate(theta, holds, sweep.voltage, friction_velocity)
     err = y - response
     fit = 100.0 * (1.0 - np.linalg.norm(err) / np.linalg.norm(y - y.mean()))
     return Identification(model=MotorModel(a=float(theta[0]), b=float(theta[1]), c=float(theta[2])),
-                          load=float(theta[4]), friction=float(theta[3]), fit_percent=float(fit),
+                          load=float(theta[4]), friction=float(theta[3]), delay=float(theta[5]), fit_percent=float(fit),
                           residual_rms=float(np.sqrt(np.mean(err ** 2))), response=response + sweep.angle[0])

@@ -20,9 +20,10 @@ from dataclasses import dataclass
 
 from hexa_description.motors import MotorModel, PidGains
 
-__all__ = ["RULES", "Tuning", "simc", "tune", "ultimate_gain", "ziegler_nichols"]
+__all__ = ["DEFAULT_TAU_C", "RULES", "Tuning", "loop_margins", "simc", "tune", "ultimate_gain", "ziegler_nichols"]
 
 RULES = ("zn", "simc")
+DEFAULT_TAU_C = 0.02  # [s] SIMC's closed-loop time constant for these motors: see README "Position control"
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,24 @@ def ultimate_gain(model: MotorModel, period: float, delay_samples: int = 1) -> t
     return float(gm), 2 * math.pi / float(wcg)
 
 
+def loop_margins(model: MotorModel, gains: PidGains, period: float, delay_samples: int = 1,
+                 derivative_cutoff_hz: float = 10.0) -> tuple[float, float]:
+    """(gain margin, phase margin [deg]) of the loop as :class:`~.pid.Pid` runs it: eq. (24) behind the hold and
+    ``delay_samples`` periods of delay, under kp e + an integral that enters the output one sample late + kd on the
+    measured velocity through its first-order low-pass of ``derivative_cutoff_hz``.
+    """
+    import control
+
+    _check(model, period, delay_samples)
+    alpha = period / (period + 1.0 / (2 * math.pi * derivative_cutoff_hz))
+    pid = (control.tf([gains.kp], [1.0], period) + control.tf([gains.ki * period], [1.0, -1.0], period)
+           + control.tf([gains.kd * alpha / period, -gains.kd * alpha / period], [1.0, alpha - 1.0], period))
+    plant = control.c2d(control.tf([model.c], [1.0, model.a, model.b]), period, method="zoh")
+    plant = plant * control.tf([1.0], [1.0] + [0.0] * delay_samples, period)
+    gm, pm, *_ = control.stability_margins(pid * plant, method="frd")
+    return float(gm), float(pm)
+
+
 def ziegler_nichols(model: MotorModel, period: float, delay_samples: int = 1) -> Tuning:
     """Classic Ziegler-Nichols PID from the sampled loop's ultimate gain and period."""
     ku, tu = ultimate_gain(model, period, delay_samples)
@@ -83,7 +102,7 @@ def simc(model: MotorModel, period: float, tau_c: float, delay_samples: int = 1)
                    "tau_I": f"{tau_i * 1e3:.1f} ms", "tau_D": f"{tau_d * 1e3:.1f} ms"})
 
 
-def tune(rule: str, model: MotorModel, period: float, tau_c: float = 0.05, delay_samples: int = 1) -> Tuning:
+def tune(rule: str, model: MotorModel, period: float, tau_c: float = DEFAULT_TAU_C, delay_samples: int = 1) -> Tuning:
     """Dispatch on ``rule`` (one of RULES)."""
     if rule == "zn":
         return ziegler_nichols(model, period, delay_samples)

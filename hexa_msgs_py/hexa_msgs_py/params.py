@@ -31,7 +31,9 @@ class ParameterBinding:
     Every :func:`~hexa_msgs_py.spec.spec` field of ``cls`` is declared on ``node`` (defaults from the
     dataclass, overridden by ``defaults`` and then by the node's --ros-args). A set request is checked field
     by field; if one value is refused, nothing changes and the reason is returned to the caller (what
-    ``ros2 param set`` prints). Accepted values replace :attr:`value` and ``on_change(new)`` is called.
+    ``ros2 param set`` prints). Accepted values replace :attr:`value` and ``on_change(new)`` is called only after
+    the whole request succeeded (a post-set callback), so a request that another binding of the node refuses
+    changes nothing here either.
     """
 
     def __init__(self, node: Node, cls, defaults: dict[str, Any] | None = None,
@@ -51,25 +53,35 @@ class ParameterBinding:
             values[name] = value
         self.value = cls(**values)
         node.add_on_set_parameters_callback(self._on_set)
+        node.add_post_set_parameters_callback(self._post_set)
 
-    def _on_set(self, params) -> SetParametersResult:
+    def _updated(self, params):
+        """(the new value or None when no field of ours is set, None or the reason it is refused)."""
         updates = {}
         for p in params:
             if p.name not in specs(self._cls):
                 continue
             value, reason = coerce(self._cls, p.name, p.value)
             if reason is not None:
-                return SetParametersResult(successful=False, reason=reason)
+                return None, reason
             updates[p.name] = value
-        if updates:
-            try:
-                new = dataclasses.replace(self.value, **updates)
-            except ValueError as exc:  # the dataclass's own cross-field validation
-                return SetParametersResult(successful=False, reason=str(exc))
+        if not updates:
+            return None, None
+        try:
+            return dataclasses.replace(self.value, **updates), None
+        except ValueError as exc:  # the dataclass's own cross-field validation
+            return None, str(exc)
+
+    def _on_set(self, params) -> SetParametersResult:
+        _, reason = self._updated(params)
+        return SetParametersResult(successful=reason is None, reason=reason or "")
+
+    def _post_set(self, params) -> None:
+        new, _ = self._updated(params)
+        if new is not None:
             self.value = new
             if self._on_change is not None:
                 self._on_change(new)
-        return SetParametersResult(successful=True)
 
 
 def declare(node: Node, cls, defaults: dict[str, Any] | None = None,

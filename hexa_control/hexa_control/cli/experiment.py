@@ -5,7 +5,6 @@ runs through the node graph (``hexa launch sim`` plus the trajectory) and the tw
 from __future__ import annotations
 
 import argparse
-import csv
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -20,7 +19,7 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
     from hexa_description import load_motors
 
     from ..position_loop import LoopParams, encoder_defaults
-    from ..position_study import StudyConfig, format_tables, run_study, write_report
+    from ..position_study import StudyConfig, format_tables, run_study, write_csv, write_report
 
     t0 = time.monotonic()
     study = run_study(replace(StudyConfig(), modes=modes))
@@ -33,23 +32,21 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
 
         loop = LoopParams(**encoder_defaults(load_motors().encoder_resolution))
         path = report / "position_table3_graph.csv"
-        with path.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "median_abs_deg", "in_process_mae_deg",
-                        "in_process_median_abs_deg"])
-            for mode in modes:
-                print(f"helix in mode {mode} through the node graph ...", flush=True)
-                t1 = time.monotonic()
-                run = run_helix_graph(mode, study.gains, loop, StudyConfig().helix)
-                seconds[f"graph_{mode}"] = time.monotonic() - t1
-                graph_runs[mode] = run
-                tab, ref = run.table(), study.helix[mode].table()
-                for i in range(6):
-                    w.writerow([mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], tab.median[i], ref.mae[i],
-                                ref.median[i]])
-                for name in ("mae", "median"):
-                    print(f"  {name} [deg] graph {np.round(getattr(tab, name), 3).tolist()}, "
-                          f"in-process {np.round(getattr(ref, name), 3).tolist()}")
+        rows = []
+        for mode in modes:
+            print(f"helix in mode {mode} through the node graph ...", flush=True)
+            t1 = time.monotonic()
+            run = run_helix_graph(mode, study.gains, loop, StudyConfig().helix)
+            seconds[f"graph_{mode}"] = time.monotonic() - t1
+            graph_runs[mode] = run
+            tab, ref = run.table(), study.helix[mode].table()
+            rows += [[mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], tab.median[i], ref.mae[i], ref.median[i]]
+                     for i in range(6)]
+            for name in ("mae", "median"):
+                print(f"  {name} [deg] graph {np.round(getattr(tab, name), 3).tolist()}, "
+                      f"in-process {np.round(getattr(ref, name), 3).tolist()}")
+        write_csv(path, ["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "median_abs_deg", "in_process_mae_deg",
+                         "in_process_median_abs_deg"], rows)
         files.append(path)
     for f in files:
         print(f"report: {f.resolve()}")

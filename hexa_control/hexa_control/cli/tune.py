@@ -9,7 +9,7 @@ from pathlib import Path
 
 import yaml
 
-from ..tuning import RULES
+from ..tuning import DEFAULT_TAU_C, RULES
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -43,7 +43,7 @@ def register(sub) -> None:
     parser = sub.add_parser("tune", help="PID gains from identified motor models", description=__doc__)
     parser.add_argument("--model", type=Path, help="motors file with the models (default: the package's Table 1)")
     parser.add_argument("--rule", choices=RULES, default="simc")
-    parser.add_argument("--tau-c", type=float, default=0.02, help="SIMC closed-loop time constant [s]")
+    parser.add_argument("--tau-c", type=float, default=DEFAULT_TAU_C, help="SIMC closed-loop time constant [s]")
     parser.add_argument("--period", type=float, default=0.005, help="control period [s]")
     parser.add_argument("--delay-samples", type=int, default=1, help="periods of computation/transport delay")
     parser.add_argument("--out", type=Path, default=Path("tuned_motors.yaml"), help="motors file to write")

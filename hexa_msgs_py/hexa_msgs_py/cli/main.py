@@ -20,7 +20,12 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         importlib.import_module(f"hexa_msgs_py.cli.{name}").register(sub)
     for entry in sorted(entry_points(group="hexa.commands"), key=lambda e: e.name):
-        entry.load().register(sub)
+        try:
+            module = entry.load()
+        except Exception as exc:  # a broken plug-in must not take the other commands with it
+            print(f"hexa: command {entry.name!r} ({entry.value}) is unavailable: {exc}", file=sys.stderr)
+            continue
+        module.register(sub)
     return parser
 
 
