@@ -3,15 +3,17 @@ theta(s)/V(s) = c / (s^2 + a s + b), to the voltage in and the encoder angle out
 
 The paper feeds the sweep and fits with MATLAB's System Identification Toolbox. Here:
 * :func:`record_sweep` drives one motor of any :class:`MotorIO` (the simulator in-process, or the robot's topics)
-  with a logarithmic chirp (scipy.signal.chirp) on top of a weak proportional hold that keeps the arm near where
-  it started (an open-loop sweep would walk the arm out of its workspace: eq. (24) is nearly an integrator); the
-  other five motors hold their angles. The voltage recorded is the total applied, so the hold does not matter to
-  the fit.
+  with a logarithmic chirp (scipy.signal.chirp), optionally on a bias (an unloaded motor then turns one way) or
+  on a proportional hold that keeps the arm near where it started (an open-loop sweep would walk the arm out of
+  its workspace: eq. (24) is nearly an integrator); the other five motors hold their angles. The voltage recorded
+  is the total applied, so the hold does not matter to the fit.
 * :func:`fit_motor_model` is an output-error fit: the model's response to the recorded voltage, discretised
-  exactly for the zero-order hold (scipy.signal.cont2discrete), is matched to the measured angle by
-  scipy.optimize.least_squares. OUR ADDITION: the gearbox's Coulomb friction enters as a voltage f sgn(theta')
-  opposing the motion (smoothed by tanh over ``friction_velocity``); without it the fit lumps the friction into
-  the damping (measured on the simulator: a +32 %, c -10 %). ``friction=False`` fits the paper's model alone.
+  exactly for each sample's zero-order hold (scipy.signal.cont2discrete; a given input delay by the modified
+  z-transform), is matched to the measured angle by scipy.optimize.least_squares. OUR ADDITION: the gearbox's
+  Coulomb friction enters as a voltage f sgn(theta') opposing the motion (smoothed by tanh over
+  ``friction_velocity``) and a constant load as a voltage d; without them the fit lumps the friction into the
+  damping (on scipy's lsim of eq. (24) with 0.45 V of friction: a 15-25 % high, tests/test_sysid.py).
+  ``friction=False`` fits the paper's model alone.
 """
 from __future__ import annotations
 

@@ -20,7 +20,7 @@ gearbox:
   backlash: 0.0087              # total play between motor and arm [rad] (0.5 deg), OUR CHOICE
   friction_torque: 0.15         # Coulomb friction at the output [N m] (8.5 % of rated), OUR CHOICE, calibrated on
                                 # the paper's Table 3: with it the plant's settle-stop ("normal PID") helix errors
-                                # are the size the paper measured (MAE 0.4-0.8 deg vs 0.8-1.0 deg); it is below the
+                                # are the size the paper measured (MAE 0.3-0.6 deg vs 0.8-1.0 deg); it is below the
                                 # static gravity load of an arm at home (0.19 N m, measured in hexa_sim), so a
                                 # stopped motor slides (Section III.B). (0.20 N m held the arms: MAE 0.3-0.8 deg.)
 encoder_resolution: 0.006405358 # 0.367 deg [rad] at the output shaft
