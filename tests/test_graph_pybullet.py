@@ -112,7 +112,6 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
     pub = observer.node.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
     try:
         assert observer.wait_for(names.JOINT_STATES, 50, timeout=40), "\n".join(launcher.lines[-30:])
-        home_js = joints(observer.take(names.JOINT_STATES))[1][-1]
         target = np.array(GEOMETRY.home_pose) + [0.0, 0.0, -0.005, 0.0, 0.0, 0.0]
         for _ in range(60):
             pub.publish(pose_to_msg(target, observer.node.get_clock().now().to_msg()))
@@ -127,8 +126,9 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
         observer.clear()
         assert observer.wait_for(names.JOINT_STATES, 2, timeout=5)
         after = joints(observer.take(names.JOINT_STATES))[1][0]
-        assert np.abs(after - home_js).max() <= 2 * 0.006405358 + 1e-9
-        # home, with each rotor half the backlash behind its arm, read in whole encoder counts
+        # home, with each rotor half the backlash behind its arm, read in whole encoder counts (not the states
+        # before the press: unpowered until the first reference, the arms sink, the gearbox friction being below
+        # their gravity load)
         np.testing.assert_allclose(after, kin.inverse(GEOMETRY.home_pose) - 0.0087 / 2, atol=0.0065)
     finally:
         codes = launcher.stop()
