@@ -71,7 +71,10 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
     try:
         for topic, count in ((names.FT_WRENCH, 50), (names.POSE_DESIRED, 1), (names.TRUE_PLATE_POSE, 1)):
             assert observer.wait_for(topic, count, timeout=40), f"{topic}\n" + "\n".join(launcher.lines[-30:])
-        time.sleep(1.5)  # the PIDs pull the arms from where they rested (half the backlash) onto the start pose
+        # the PIDs pull the arms back from where they sank while unpowered (the gearbox friction is below their
+        # gravity load) onto the start pose, and settle (a tare 1.5 s after the first reference once caught the
+        # end of that: 0.16 N off)
+        time.sleep(3.0)
         at_rest = wrenches(observer, 1.0).mean(axis=0)
         np.testing.assert_allclose(at_rest, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
         reply = call(observer, names.ZERO_FT_SERVICE)
@@ -82,7 +85,7 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         fk = poses(observer.take(names.PLATE_POSE))[1][-20:, :3].mean(axis=0)
         assert np.linalg.norm(truth - fk) < 1.5e-3
         t_helix = time.monotonic()
-        time.sleep(6.0 - 4.0 + 9.5)  # the rest of start_delay, then the turn (8 s) and its ramps
+        time.sleep(6.0 - 5.5 + 9.5)  # the rest of start_delay, then the turn (8 s) and its ramps
         desired = observer.take(names.POSE_DESIRED)
         td, pd = poses(desired)
         t0 = td[np.argmax(np.linalg.norm(pd - pd[0], axis=1) > 1e-6)]  # the helix leaves its start pose
