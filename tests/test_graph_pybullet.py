@@ -45,6 +45,16 @@ def call(observer: Probe, service: str, timeout: float = 10.0) -> Trigger.Respon
         observer.node.destroy_client(client)
 
 
+def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
+    """Whether every motor's encoder stayed within one count over the last ``seconds`` of /joint_states."""
+    samples = observer.take(names.JOINT_STATES)
+    recent = [m for received, m in samples if received > time.monotonic() - seconds]
+    if len(recent) < 0.5 * 200 * seconds:
+        return False
+    positions = joints([(0.0, m) for m in recent])[1]
+    return bool(np.all(np.ptp(positions, axis=0) <= 1.01 * 0.006405358))
+
+
 def wrenches(observer: Probe, seconds: float) -> np.ndarray:
     """The F/T readings received in the next ``seconds``."""
     t_from = time.monotonic()
@@ -66,17 +76,19 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
     """At rest before the helix: the F/T reads the tool's weight, and after the zero service ~0. Then one helix
     turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm.
     """
-    graph = sim_graph(tmp_path, backend="pybullet", hexa_trajectory={"start_delay": 6.0})
+    start_delay = 10.0
+    graph = sim_graph(tmp_path, backend="pybullet", hexa_trajectory={"start_delay": start_delay})
     launcher = start(graph)
     try:
         for topic, count in ((names.FT_WRENCH, 50), (names.POSE_DESIRED, 1), (names.TRUE_PLATE_POSE, 1)):
             assert observer.wait_for(topic, count, timeout=40), f"{topic}\n" + "\n".join(launcher.lines[-30:])
+        t_first = time.monotonic()
         # the PIDs pull the arms back from where they sank while unpowered (the gearbox friction is below their
-        # gravity load) onto the start pose, and settle (a tare 1.5 s after the first reference once caught the
-        # end of that: 0.16 N off)
-        time.sleep(3.0)
-        at_rest = wrenches(observer, 1.0).mean(axis=0)
-        np.testing.assert_allclose(at_rest, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
+        # gravity load; on a fresh clone the kinematics node's first start compiles its kernels, so that lasts)
+        # onto the start pose: wait until every motor holds within one count over half a second
+        assert wait_until(lambda: at_rest(observer), timeout=start_delay - 3.0) is not None, "the arms did not settle"
+        at_rest_wrench = wrenches(observer, 1.0).mean(axis=0)
+        np.testing.assert_allclose(at_rest_wrench, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
         reply = call(observer, names.ZERO_FT_SERVICE)
         assert reply.success, reply.message
         np.testing.assert_allclose(wrenches(observer, 1.0).mean(axis=0), 0.0, atol=0.03)
@@ -85,7 +97,7 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         fk = poses(observer.take(names.PLATE_POSE))[1][-20:, :3].mean(axis=0)
         assert np.linalg.norm(truth - fk) < 1.5e-3
         t_helix = time.monotonic()
-        time.sleep(6.0 - 5.5 + 9.5)  # the rest of start_delay, then the turn (8 s) and its ramps
+        time.sleep(max(t_first + start_delay + 9.5 - time.monotonic(), 0.0))  # the rest of the delay, the turn, ramps
         desired = observer.take(names.POSE_DESIRED)
         td, pd = poses(desired)
         t0 = td[np.argmax(np.linalg.norm(pd - pd[0], axis=1) > 1e-6)]  # the helix leaves its start pose
