@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 from hexa_description.motors import MotorModel, PidGains
 
+from .pid import PidParams
+
 __all__ = ["DEFAULT_TAU_C", "RULES", "Tuning", "loop_margins", "simc", "tune", "ultimate_gain", "ziegler_nichols"]
 
 RULES = ("zn", "simc")
@@ -42,36 +44,39 @@ def _check(model: MotorModel, period: float, delay_samples: int) -> None:
         raise ValueError(f"need period > 0 s and delay_samples >= 0, got {period}, {delay_samples}")
 
 
-def ultimate_gain(model: MotorModel, period: float, delay_samples: int = 1) -> tuple[float, float]:
-    """(Ku [V/rad], Tu [s]) of the sampled loop: eq. (24) behind a zero-order hold of ``period`` [s] and
-    ``delay_samples`` periods of delay, under proportional control.
-    """
+def _sampled_plant(model: MotorModel, period: float, delay_samples: int):
+    """Eq. (24) behind a zero-order hold of ``period`` [s] and ``delay_samples`` periods of delay (python-control)."""
     import control  # here, not at the top: `hexa tune --help` needs RULES, not python-control's 1 s import
 
     _check(model, period, delay_samples)
     plant = control.c2d(control.tf([model.c], [1.0, model.a, model.b]), period, method="zoh")
-    plant = plant * control.tf([1.0], [1.0] + [0.0] * delay_samples, period)
-    gm, _, _, wcg, _, _ = control.stability_margins(plant, method="frd")
+    return plant * control.tf([1.0], [1.0] + [0.0] * delay_samples, period)
+
+
+def ultimate_gain(model: MotorModel, period: float, delay_samples: int = 1) -> tuple[float, float]:
+    """(Ku [V/rad], Tu [s]) of the sampled loop: eq. (24) behind a zero-order hold of ``period`` [s] and
+    ``delay_samples`` periods of delay, under proportional control.
+    """
+    import control
+
+    gm, _, _, wcg, _, _ = control.stability_margins(_sampled_plant(model, period, delay_samples), method="frd")
     if not (math.isfinite(gm) and math.isfinite(wcg) and wcg > 0):
         raise ValueError(f"the sampled loop of {model} has no finite ultimate gain")
     return float(gm), 2 * math.pi / float(wcg)
 
 
 def loop_margins(model: MotorModel, gains: PidGains, period: float, delay_samples: int = 1,
-                 derivative_cutoff_hz: float = 10.0) -> tuple[float, float]:
+                 derivative_cutoff_hz: float = PidParams().derivative_cutoff_hz) -> tuple[float, float]:
     """(gain margin, phase margin [deg]) of the loop as :class:`~.pid.Pid` runs it: eq. (24) behind the hold and
     ``delay_samples`` periods of delay, under kp e + an integral that enters the output one sample late + kd on the
     measured velocity through its first-order low-pass of ``derivative_cutoff_hz``.
     """
     import control
 
-    _check(model, period, delay_samples)
     alpha = period / (period + 1.0 / (2 * math.pi * derivative_cutoff_hz))
     pid = (control.tf([gains.kp], [1.0], period) + control.tf([gains.ki * period], [1.0, -1.0], period)
            + control.tf([gains.kd * alpha / period, -gains.kd * alpha / period], [1.0, alpha - 1.0], period))
-    plant = control.c2d(control.tf([model.c], [1.0, model.a, model.b]), period, method="zoh")
-    plant = plant * control.tf([1.0], [1.0] + [0.0] * delay_samples, period)
-    gm, pm, *_ = control.stability_margins(pid * plant, method="frd")
+    gm, pm, *_ = control.stability_margins(pid * _sampled_plant(model, period, delay_samples), method="frd")
     return float(gm), float(pm)
 
 
