@@ -16,7 +16,7 @@ from std_srvs.srv import Trigger
 from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, pose_to_msg
+from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, pose_to_msg, stamp_to_seconds
 from hexa_msgs_py.probe import Probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -56,10 +56,12 @@ def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
 
 
 def wrenches(observer: Probe, seconds: float) -> np.ndarray:
-    """The F/T readings received in the next ``seconds``."""
-    t_from = time.monotonic()
+    """The F/T readings the plant stamped (node clock = wall time) in the next ``seconds``. Judged by the stamp,
+    not by the receive time: when this VM stalls the observer, readings published before a tare arrive after it.
+    """
+    t_from = time.time()
     time.sleep(seconds)
-    msgs = [m for t, m in observer.take(names.FT_WRENCH) if t >= t_from]
+    msgs = [m for _, m in observer.take(names.FT_WRENCH) if stamp_to_seconds(m.header.stamp) >= t_from]
     assert msgs and all(m.header.frame_id == names.FT_FRAME for m in msgs)
     return np.array([msg_to_wrench(m) for m in msgs])
 
