@@ -1,12 +1,11 @@
-"""``hexa_trajectory``: publishes x_d on /plate/pose_desired (and the same pose on ``~/reference``, which the
-``sim`` graph remaps to /plate/pose_reference until the hybrid supervisor takes that topic over).
+"""``hexa_trajectory``: publishes x_d on /plate/pose_desired (the hybrid supervisor turns it into x_r).
 
 Modes (``mode``): ``helix`` (Fig. 14, hexa_control.trajectory.Helix) or ``point_to_point`` (minimum-jerk
 moves through ``waypoints``, 6 numbers per pose). The whole path is checked against the workspace before it
 starts; a path that leaves it is refused and nothing is published. It starts once the graph is up:
-``~/reference`` has a subscriber and ``ready_topic`` (/joint_reference) has ``ready_subscribers`` (the six
-PIDs); then it holds the start pose for ``start_delay`` and, after the end, holds the last pose or starts over
-with ``loop``.
+/plate/pose_reference has a publisher (the supervisor) and a subscriber (the kinematics node), and
+``ready_topic`` (/joint_reference) has ``ready_subscribers`` (the six PIDs); then it holds the start pose for
+``start_delay`` and, after the end, holds the last pose or starts over with ``loop``.
 """
 from __future__ import annotations
 
@@ -53,7 +52,6 @@ class TrajectoryNode(Node):
         home = kin.geometry.home_pose
         helix = declare(self, HelixParams).value
         self._pub_desired = self.create_publisher(PoseStamped, names.POSE_DESIRED, qos.STATE_QOS)
-        self._pub_reference = self.create_publisher(PoseStamped, "~/reference", qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         try:
             if self.params.mode == "helix":
@@ -82,14 +80,15 @@ class TrajectoryNode(Node):
 
     def _on_tick(self) -> None:
         if self._t0 is None:
-            ready = self.count_subscribers(self.params.ready_topic) >= self.params.ready_subscribers
-            if not ready or self._pub_reference.get_subscription_count() == 0:
+            ready = (self.count_subscribers(self.params.ready_topic) >= self.params.ready_subscribers
+                     and self.count_publishers(names.POSE_REFERENCE) > 0
+                     and self.count_subscribers(names.POSE_REFERENCE) > 0)
+            if not ready:
                 return
             self._t0 = now_seconds(self) + self.params.start_delay
         pose, _ = self.path.sample(self.elapsed())
         msg = pose_to_msg(pose[0], self.get_clock().now().to_msg())
         self._pub_desired.publish(msg)
-        self._pub_reference.publish(msg)
 
     def _publish_diagnostics(self) -> None:
         if self._refusal:

@@ -1,5 +1,5 @@
-# The simulated Hexa: plant + kinematics + six motor PIDs + trajectory (hexa launch sim).
-# Until the hybrid supervisor exists, the trajectory's ~/reference is remapped to /plate/pose_reference.
+# The simulated Hexa: plant + kinematics + six motor PIDs + hybrid supervisor + trajectory (hexa launch sim):
+# trajectory -x_d-> supervisor -x_r-> kinematics -theta_r-> PIDs -V-> plant -joint states, F/T-> ...
 arguments:
   backend: pybullet      # motor_model: six independent motors of eq. (24), no contact (fast tests)
 params_file: sim_params.yaml
@@ -12,7 +12,5 @@ nodes:
   - {package: hexa_control, executable: motor_pid_node, name: motor_4_pid, parameters: {motor_index: 4}}
   - {package: hexa_control, executable: motor_pid_node, name: motor_5_pid, parameters: {motor_index: 5}}
   - {package: hexa_control, executable: motor_pid_node, name: motor_6_pid, parameters: {motor_index: 6}}
-  - package: hexa_control
-    executable: trajectory_node
-    name: hexa_trajectory
-    remappings: {/hexa_trajectory/reference: /plate/pose_reference}
+  - {package: hexa_control, executable: hybrid_supervisor_node, name: hexa_supervisor}
+  - {package: hexa_control, executable: trajectory_node, name: hexa_trajectory}

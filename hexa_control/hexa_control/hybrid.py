@@ -1,0 +1,162 @@
+"""The force/position hybrid supervisor of Fig. 5 (Section III): impedance + learning + safety, no ROS.
+
+Each control period it takes x_d (the task), x_c (FK of the measured joint angles, eq. 17) and the F/T
+reading, and returns x_r = x_d + S x_i (eq. 15's input), shaped by the safety limits:
+
+* the F/T wrench (sensor frame, after the tare: the wrench on the plate) is rotated to {O} with x_c's
+  orientation; f_e = f_d - f_a (eq. 25) in the task frame;
+* the admittance (hexa_control.impedance) turns it into the compliance offset x_i;
+* the learning (hexa_control.ilc) is fed x_e = x_d - x_c (eq. 18), x_e' (x_d' by backward difference, x_c' by
+  backward difference through a first-order low-pass of ``velocity_cutoff_hz``: FK of the encoders is
+  quantised, ~0.3 mm per count) and f_e, from the trial's first contact to its end;
+* a collision retracts and holds (hexa_control.safety); every reference passes the speed limit and the
+  workspace check.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from hexa_msgs_py.spec import spec
+
+from .ilc import IlcParams, ImpedanceLearning, IterationLog
+from .impedance import Admittance, ImpedanceParams
+from .safety import ForceSafety, ReferenceShaper, SafetyParams
+
+__all__ = ["SupervisorParams", "SupervisorState", "HybridSupervisor"]
+
+
+@dataclass(frozen=True)
+class SupervisorParams:
+    learning: bool = spec(True, "learn B_d and K_d over trials (ILC); off: the impedance stays as set")
+    velocity_cutoff_hz: float = spec(5.0, "low-pass of the measured plate velocity x_c' [Hz]", low=0.1,
+                                     high=500.0)
+
+
+@dataclass(frozen=True)
+class SupervisorState:
+    """What the supervisor publishes: the effective B_d, K_d, zeta, f_e (task frame), x_i, the learning iteration,
+    the safety state and its message, and why the reference was clipped ('' if not).
+    """
+
+    damping: np.ndarray
+    stiffness: np.ndarray
+    zeta: np.ndarray
+    force_error: np.ndarray
+    offset: np.ndarray
+    iteration: int
+    safety: str
+    message: str
+    clipped: str
+
+
+class HybridSupervisor:
+    """One supervisor. ``reachable(pose) -> bool`` is the workspace check (HexaKinematics.inverse's mask)."""
+
+    def __init__(self, impedance: ImpedanceParams, safety: SafetyParams, ilc: IlcParams,
+                 reachable: Callable[[np.ndarray], bool], params: SupervisorParams | None = None) -> None:
+        self.params = params or SupervisorParams()
+        self.admittance = Admittance(impedance)
+        self.learning = ImpedanceLearning(ilc, impedance.damping, impedance.stiffness, impedance.selection)
+        self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+        self.safety = ForceSafety(safety)
+        self.shaper = ReferenceShaper(safety, reachable)
+        self.trial_duration: float | None = None
+        self._reset_motion()
+
+    def _reset_motion(self) -> None:
+        self._prev_desired: np.ndarray | None = None
+        self._prev_current: np.ndarray | None = None
+        self._velocity = np.zeros(6)
+        self._touched = False
+        self._hold: np.ndarray | None = None
+        self.force_error = np.zeros(6)
+
+    # --- parameters ---------------------------------------------------------------------------------------
+    def set_impedance_params(self, impedance: ImpedanceParams) -> np.ndarray:
+        """New impedance parameters (B_d, K_d replace the learnt ones); returns the axes whose K_d was projected."""
+        projected = self.admittance.set_params(impedance)
+        self.learning.reset(impedance.damping, impedance.stiffness)
+        self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+        return projected
+
+    def set_learning_params(self, ilc: IlcParams) -> None:
+        """New learning gains and options; B_d, K_d and the iteration count are kept."""
+        damping, stiffness, iteration = self.learning.damping, self.learning.stiffness, self.learning.iteration
+        self.learning = ImpedanceLearning(ilc, damping, stiffness, self.admittance.selection)
+        self.learning.iteration = iteration
+
+    def set_safety_params(self, safety: SafetyParams) -> None:
+        self.safety.params = safety
+        self.shaper.params = safety
+
+    def reset_learning(self) -> None:
+        """Back to the impedance parameters as set (iteration 1)."""
+        p = self.admittance.params
+        self.learning.reset(p.damping, p.stiffness)
+        self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+
+    def reset_collision(self) -> None:
+        self.safety.reset()
+        self._hold = None
+        self.admittance.reset()
+
+    # --- the control step --------------------------------------------------------------------------------
+    def step(self, desired, current, wrench, dt: float) -> np.ndarray:
+        """x_r [m, rad] for x_d, x_c (poses in {O}) and the tared F/T ``wrench`` (sensor frame, N and N m)."""
+        x_d, x_c, w = (np.asarray(v, dtype=float) for v in (desired, current, wrench))
+        for name, v in (("x_d", x_d), ("x_c", x_c), ("wrench", w)):
+            if v.shape != (6,) or not np.all(np.isfinite(v)):
+                raise ValueError(f"{name} must be 6 finite values, got {v.tolist()}")
+        if not (dt > 0 and math.isfinite(dt)):
+            raise ValueError(f"dt must be > 0 s, got {dt}")
+        rot = Rotation.from_euler("ZYX", x_c[3:]).as_matrix()
+        f_a = np.concatenate([rot @ w[:3], rot @ w[3:]])
+        state = self.safety.update(f_a[:3])
+        self.force_error = self.admittance.force_error(f_a)
+        if state == "collision":
+            if self._hold is None:
+                self._hold = (self.shaper.last if self.shaper.last is not None else x_c) + self.safety.retraction
+            return self.shaper.shape(self._hold, dt)
+        offset = self.admittance.step(f_a, dt)
+        reference = self.shaper.shape(x_d + offset, dt)
+        self._learn(x_d, x_c, state, dt)
+        return reference
+
+    def _learn(self, x_d: np.ndarray, x_c: np.ndarray, state: str, dt: float) -> None:
+        if self._prev_desired is None:
+            desired_rate = np.zeros(6)
+        else:
+            desired_rate = (x_d - self._prev_desired) / dt
+            alpha = 1.0 - math.exp(-2.0 * math.pi * self.params.velocity_cutoff_hz * dt)
+            self._velocity += alpha * ((x_c - self._prev_current) / dt - self._velocity)
+        self._prev_desired, self._prev_current = x_d.copy(), x_c.copy()
+        self._touched |= state != "free"
+        if not self.params.learning:
+            return
+        adm = self.admittance
+        self.learning.observe(adm.to_task(x_d - x_c), adm.to_task(desired_rate - self._velocity), self.force_error,
+                              self._touched, dt, self.trial_duration)
+        if self.learning.params.quantity == "within":
+            adm.set_impedance(self.learning.damping, self.learning.stiffness)
+
+    def end_trial(self) -> IterationLog | None:
+        """The trial is over: learn (when learning is on), and start the next from rest."""
+        log = self.learning.end_trial() if self.params.learning else None
+        self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+        self.admittance.reset()
+        self.shaper.reset()
+        self._reset_motion()
+        return log
+
+    @property
+    def state(self) -> SupervisorState:
+        adm = self.admittance
+        return SupervisorState(damping=adm.damping.copy(), stiffness=adm.stiffness.copy(), zeta=adm.zeta,
+                               force_error=self.force_error.copy(), offset=adm.offset.copy(),
+                               iteration=self.learning.iteration, safety=self.safety.state,
+                               message=self.safety.message, clipped=self.shaper.clipped)
