@@ -35,6 +35,7 @@ bench: setup
 	$(PY) bench/bench_kinematics.py
 	$(PY) bench/bench_plant.py
 	$(PY) bench/bench_position.py
+	$(PY) bench/bench_contact.py
 	$(PY) bench/bench_graph.py
 
 train-fk: setup

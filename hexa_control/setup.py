@@ -20,6 +20,7 @@ setup(
                                     "trajectory_node = hexa_control.trajectory_node:main",
                                     "hybrid_supervisor_node = hexa_control.hybrid_supervisor_node:main"],
                   "hexa.commands": ["experiment = hexa_control.cli.experiment",
+                                    "report = hexa_control.cli.report",
                                     "sysid = hexa_control.cli.sysid",
                                     "tune = hexa_control.cli.tune"]},
 )

@@ -193,10 +193,17 @@ def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, 
 
 @dataclass(frozen=True)
 class SlopeRun:
+    """The slope run and, while the plate slides (after the touch), the largest F/T force and torque components
+    [N, N m], the share of the time in contact (ground truth), and the RMS of x_c - x_d along x and y (the
+    unconstrained axes) [m]; ``touch_force`` is the largest force component during the touch before the slide.
+    """
+
     run: TrialRun
-    max_force: float        # max |F| of the F/T sensor's components [N]
-    max_torque: float       # max |T| [N m]
-    rms_error: np.ndarray   # RMS of x_c - x_d along x, y (the unconstrained axes) [m], while sliding
+    max_force: float
+    max_torque: float
+    contact_share: float
+    rms_error: np.ndarray
+    touch_force: float
 
 
 SLOPE_TRIAL = TouchTrial(moves=((0.0, 0.0, -0.014, 0.0, 0.0, 0.0), (0.03, 0.0, -0.014, 0.0, 0.0, 0.0),
@@ -223,6 +230,7 @@ def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setu
         run = run_trial(plant, sup, kin, setup, desired, graph_gains())
     sliding = (t >= trial.hold + trial.segment) & (t <= trial.duration - trial.dwell)
     err = run.current[sliding, :2] - run.desired[sliding, :2]
-    contact = t >= trial.hold
-    return SlopeRun(run=run, max_force=float(np.abs(run.force[contact]).max()),
-                    max_torque=float(np.abs(run.torque[contact]).max()), rms_error=np.sqrt(np.mean(err ** 2, axis=0)))
+    return SlopeRun(run=run, max_force=float(np.abs(run.force[sliding]).max()),
+                    max_torque=float(np.abs(run.torque[sliding]).max()),
+                    contact_share=float(np.mean(np.linalg.norm(run.true_force[sliding], axis=1) > 0.0)),
+                    rms_error=np.sqrt(np.mean(err ** 2, axis=0)), touch_force=float(np.abs(run.force[~sliding]).max()))

@@ -144,13 +144,22 @@ class HybridSupervisor:
         if self.learning.params.quantity == "within":
             adm.set_impedance(self.learning.damping, self.learning.stiffness)
 
-    def end_trial(self) -> IterationLog | None:
-        """The trial is over: learn (when learning is on), and start the next from rest."""
+    def begin_trial(self) -> None:
+        """A trial starts now: the learning samples from its first contact on."""
+        self.learning.begin_trial()
+        self._touched = False
+
+    def end_trial(self, restart: bool = True) -> IterationLog | None:
+        """The trial is over: learn (when learning is on); the new B_d, K_d act from the next step. ``restart``:
+        the next trial starts from rest (the compliance offset and the reference history are cleared; for a plant
+        that was reset). Without it the motion goes on where it is (a robot still pressing keeps its offset).
+        """
         log = self.learning.end_trial() if self.params.learning else None
         self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
-        self.admittance.reset()
-        self.shaper.reset()
-        self._reset_motion()
+        if restart:
+            self.admittance.reset()
+            self.shaper.reset()
+            self._reset_motion()
         return log
 
     @property

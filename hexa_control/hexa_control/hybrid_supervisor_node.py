@@ -16,12 +16,14 @@ collision; ``~/zero_ft_sensor`` forwards a tare to the plant or bridge (names.ZE
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
@@ -80,13 +82,21 @@ class HybridSupervisorNode(Node):
         self.create_subscription(PoseStamped, names.POSE_DESIRED, self._on_desired, qos.STATE_QOS)
         self.create_subscription(PoseStamped, names.PLATE_POSE, self._on_current, qos.STATE_QOS)
         self.create_subscription(WrenchStamped, names.FT_WRENCH, self._on_wrench, qos.STATE_QOS)
-        group = ReentrantCallbackGroup()
-        self._ft_client = self.create_client(Trigger, self.node_params.ft_service, callback_group=group)
+        # the tare is forwarded from a helper node spun in its own thread: a service handler cannot await another
+        # service on the EventsExecutor of this rclpy (async service callbacks fail there: ros2/rclpy#1473)
+        # (without the process's --ros-args: a __node remap would give it this node's name and parameter services)
+        self._helper = rclpy.create_node("hexa_supervisor_ft_client", context=self.context,
+                                         use_global_arguments=False, start_parameter_services=False)
+        self._ft_client = self._helper.create_client(Trigger, self.node_params.ft_service)
+        self._helper_executor = SingleThreadedExecutor(context=self.context)
+        self._helper_executor.add_node(self._helper)
+        self._helper_thread = threading.Thread(target=self._spin_helper, daemon=True)
+        self._helper_thread.start()
         for service, handler in (("~/start_learning", self._start_learning), ("~/stop_learning", self._stop_learning),
                                  ("~/reset_learning", self._reset_learning),
                                  ("~/reset_collision", self._reset_collision)):
             self.create_service(Trigger, service, handler)
-        self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft, callback_group=group)
+        self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft)
         self.create_timer(1.0, self._publish_diagnostics)
 
     # --- parameters ---------------------------------------------------------------------------------------
@@ -199,7 +209,7 @@ class HybridSupervisorNode(Node):
         self._trial_started = now_seconds(self)
         self.core.params = SupervisorParams(learning=self._learning_wanted,
                                             velocity_cutoff_hz=self.core.params.velocity_cutoff_hz)
-        self.core.learning.begin_trial()
+        self.core.begin_trial()
         response.success = True
         response.message = (f"trial of iteration {self.core.learning.iteration} started"
                             + ("" if self._learning_wanted else " (parameter learning is false: it will not learn)"))
@@ -210,7 +220,7 @@ class HybridSupervisorNode(Node):
             response.success, response.message = False, "no trial running: call ~/start_learning first"
             return response
         self.core.trial_duration = now_seconds(self) - self._trial_started
-        log = self.core.end_trial()
+        log = self.core.end_trial(restart=False)   # the robot goes on from where it is
         self._trial_started = None
         self.core.params = SupervisorParams(learning=False, velocity_cutoff_hz=self.core.params.velocity_cutoff_hz)
         if log is None:
@@ -238,15 +248,34 @@ class HybridSupervisorNode(Node):
         response.message = "collision released" if was == "collision" else f"no collision latched (state {was})"
         return response
 
-    async def _zero_ft(self, _request, response):
+    def _spin_helper(self) -> None:
+        try:
+            self._helper_executor.spin()
+        except Exception:  # noqa: BLE001 - the context shut down with the node: the thread ends
+            pass
+
+    def _zero_ft(self, _request, response):
+        service = self.node_params.ft_service
         if not self._ft_client.service_is_ready():
             response.success = False
-            response.message = f"{self.node_params.ft_service} is not offered (no plant or bridge with an F/T sensor)"
+            response.message = f"{service} is not offered (no plant or bridge with an F/T sensor)"
             return response
-        result = await self._ft_client.call_async(Trigger.Request())
-        response.success, response.message = result.success, f"forwarded to {self.node_params.ft_service}: " \
-            f"{result.message}"
+        done = threading.Event()
+        future = self._ft_client.call_async(Trigger.Request())
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(timeout=5.0):
+            future.cancel()
+            response.success, response.message = False, f"{service} did not answer within 5 s"
+            return response
+        result = future.result()
+        response.success, response.message = result.success, f"forwarded to {service}: {result.message}"
         return response
+
+    def destroy_node(self) -> None:
+        self._helper_executor.shutdown(timeout_sec=1.0)
+        self._helper_thread.join(timeout=2.0)
+        self._helper.destroy_node()
+        super().destroy_node()
 
     def _publish_diagnostics(self) -> None:
         st = self.core.state

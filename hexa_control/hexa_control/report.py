@@ -9,9 +9,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_seconds  # noqa: E402
 
-__all__ = ["plot_helix_modes", "plot_helix_tracking", "plot_plant_experiments", "plot_steps", "plot_sysid", "resample",
+__all__ = ["plot_bag_contact", "plot_ilc_force", "plot_ilc_parameters", "plot_slope",
+           "plot_helix_modes", "plot_helix_tracking", "plot_plant_experiments", "plot_steps", "plot_sysid", "resample",
            "pose_series", "joint_series", "save_image"]
 
 
@@ -174,6 +176,85 @@ def plot_helix_modes(path: Path, runs: dict) -> None:
             bottom.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
     axes[1, 0].legend(fontsize=8)
+    _save(fig, path)
+
+
+def plot_ilc_force(path: Path, runs: dict) -> None:
+    """Fig. 22 analogue: the contact force F_z over the trial of chosen iterations, per learning run
+    (``runs`` {(law, initial): IlcRun}).
+    """
+    fig, axes = plt.subplots(1, len(runs), figsize=(5 * len(runs), 4.2), sharey=True, squeeze=False)
+    for ax, ((law, initial), run) in zip(axes[0], runs.items(), strict=True):
+        for k, trace in sorted(run.traces.items()):
+            ax.plot(trace.time, trace.force[:, 2], lw=0.8, label=f"iteration {k}")
+        ax.set(xlabel="t [s]", title=f"{law} law, B_d^1 = K_d^1 = {initial:g}")
+        ax.legend(fontsize=8)
+    axes[0, 0].set_ylabel("F_z on the plate (F/T) [N]")
+    _save(fig, path)
+
+
+def plot_ilc_parameters(path: Path, runs: dict) -> None:
+    """Figs. 23-24 analogue: B_d, K_d (paper units, N s/mm and N/mm) and the final and peak force per iteration."""
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.5))
+    for (law, initial), run in runs.items():
+        its = [log.iteration for log in run.logs]
+        label = f"{law}, start {initial:g}"
+        axes[0].semilogy(its, [log.damping[2] / 1e3 for log in run.logs], marker=".", label=label)
+        axes[1].semilogy(its, [log.stiffness[2] / 1e3 for log in run.logs], marker=".", label=label)
+        line, = axes[2].semilogy(its, [log.final_force[2] for log in run.logs], marker=".", label=f"{label}: final")
+        axes[2].semilogy(its, [log.peak_force[2] for log in run.logs], ls=":", color=line.get_color())
+    axes[0].set(xlabel="iteration", ylabel="B_d [N s/mm]", title="damping (Fig. 23)")
+    axes[1].set(xlabel="iteration", ylabel="K_d [N/mm]", title="stiffness (Fig. 24)")
+    axes[2].axhline(1.4303, color="k", lw=0.6, ls="--")
+    axes[2].set(xlabel="iteration", ylabel="force [N]", title="final (solid) and peak (dotted) force; paper 1.43 N")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    _save(fig, path)
+
+
+def plot_slope(path: Path, run, paper: dict) -> None:
+    """Fig. 25 analogue: the F/T force and torque while the plate slides on the slope, and x, z tracking."""
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    for j, name in enumerate("xyz"):
+        axes[0].plot(run.time, run.force[:, j], lw=0.8, label=f"F_{name}")
+        axes[1].plot(run.time, run.torque[:, j], lw=0.8, label=f"T_{name}")
+    axes[0].axhline(paper["max_force"], color="k", lw=0.6, ls="--", label="paper max |F|")
+    axes[1].axhline(paper["max_torque"], color="k", lw=0.6, ls="--", label="paper max |T|")
+    axes[2].plot(run.time, run.desired[:, 0] * 1e3, color="k", lw=1.5, label="x_d")
+    axes[2].plot(run.time, run.current[:, 0] * 1e3, lw=0.8, label="x_c")
+    axes[2].plot(run.time, (run.current[:, 2] - run.current[0, 2]) * 1e3, lw=0.8, label="z_c (from start)")
+    axes[0].set(ylabel="force [N]", title="hybrid control on the slope: z force-controlled, x, y position-controlled")
+    axes[1].set(ylabel="torque [N m]")
+    axes[2].set(xlabel="t [s]", ylabel="[mm]")
+    for ax in axes:
+        ax.legend(fontsize=8, ncol=4)
+    _save(fig, path)
+
+
+def plot_bag_contact(path: Path, series: dict, impedance_topic: str) -> None:
+    """A recorded contact run: F_z (F/T, and the ground truth if recorded), B_d and K_d of z over time, and the z of
+    x_d, x_r and x_c. ``series`` {topic: (stamps, values)} as :func:`hexa_control.bag_report.read_bag` gives it.
+    """
+    t0 = series[names.FT_WRENCH][0][0]
+    fig, axes = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
+    t, w = series[names.FT_WRENCH]
+    axes[0].plot(t - t0, w[:, 2], lw=0.6, label="F_z (F/T)")
+    if names.TRUE_CONTACT_FORCE in series:
+        t, f = series[names.TRUE_CONTACT_FORCE]
+        axes[0].plot(t - t0, f[:, 2], lw=0.8, label="contact force (ground truth)")
+    if impedance_topic in series:
+        t, imp = series[impedance_topic]
+        axes[1].semilogy(t - t0, imp[:, 2], label="B_d z [N s/m]")
+        axes[1].semilogy(t - t0, np.maximum(imp[:, 8], 1e-3), label="K_d z [N/m]")
+    for topic, label in ((names.POSE_DESIRED, "x_d"), (names.POSE_REFERENCE, "x_r"), (names.PLATE_POSE, "x_c")):
+        if topic in series:
+            t, pose = series[topic]
+            axes[2].plot(t - t0, pose[:, 2] * 1e3, lw=0.8, label=label)
+    axes[0].set(ylabel="force [N]", title="contact run from the bag")
+    axes[1].set(ylabel="impedance of z")
+    axes[2].set(xlabel="t [s]", ylabel="z [mm]")
+    for ax in axes:
+        ax.legend(fontsize=8)
     _save(fig, path)
 
 

@@ -1,6 +1,11 @@
-"""``hexa experiment position``: the paper's position-control study on the PyBullet plant (identification, tuning,
-step responses, the helix in each PID mode: Tables 1-3, Figs. 16-21), in-process; with ``--graph`` the helix also
-runs through the node graph (``hexa launch sim`` plus the trajectory) and the two are compared.
+"""``hexa experiment position|ilc|slope``: the paper's experiments on the PyBullet plant, in-process.
+
+* ``position``: identification, tuning, step responses, the helix in each PID mode (Tables 1-3, Figs. 16-21); with
+  ``--graph`` the helix also runs through the node graph (``hexa launch sim`` plus the trajectory) and the two are
+  compared.
+* ``ilc``: the impedance learning (Table 4, Figs. 22-24) from both initial sets with the paper's law and the
+  normalised one, and on obstacles the controller is not told of.
+* ``slope``: hybrid control on a slope of unknown pose (Fig. 25) with B_d, K_d given or learnt first (paper law).
 """
 from __future__ import annotations
 
@@ -59,6 +64,58 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _progress_bar(total: int, what: str):
+    """A tqdm bar on stderr and its tick()."""
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=what, unit="trial", leave=False)
+    return bar, lambda: bar.update(1)
+
+
+def run_contact(report: Path, iterations: int = 40, improved_iterations: int = 15) -> dict:
+    """The ILC study and the slope in-process; writes the report; returns {"study", "seconds"}."""
+    from ..contact_study import UNKNOWN_ENVIRONMENTS, format_contact_tables, run_contact_study, write_contact_report
+
+    t0 = time.monotonic()
+    bar, tick = _progress_bar(2 * iterations + (2 + len(UNKNOWN_ENVIRONMENTS)) * improved_iterations, "ILC trials")
+    with bar:
+        study = run_contact_study(iterations, improved_iterations, progress=bar.write, tick=tick)
+    seconds = time.monotonic() - t0
+    print(format_contact_tables(study))
+    for f in write_contact_report(study, report):
+        print(f"report: {f.resolve()}")
+    wall = {f"{law} from {initial:g}": run.wall_time for (law, initial), run in study.ilc.items()}
+    print("wall time: " + ", ".join(f"{k} {v:.1f} s" for k, v in wall.items()) + f"; all {seconds:.1f} s")
+    return {"study": study, "seconds": seconds}
+
+
+def _run_ilc(args: argparse.Namespace) -> int:
+    run_contact(args.report, args.iterations, args.improved_iterations)
+    return 0
+
+
+def _run_slope(args: argparse.Namespace) -> int:
+    from .. import report
+    from ..contact_experiment import run_ilc, run_slope
+    from ..contact_study import PAPER_SLOPE, SLOPE_FORCE
+
+    damping, stiffness = args.damping, args.stiffness
+    if damping is None or stiffness is None:
+        print("learning B_d, K_d first: the paper's law, 40 iterations from B_d^1 = K_d^1 = 1 ...", flush=True)
+        last = run_ilc(1.0, iterations=40, keep=()).logs[-1]
+        damping, stiffness = float(last.next_damping[2]), float(last.next_stiffness[2])
+    force = SLOPE_FORCE if args.force is None else args.force
+    s = run_slope(damping, stiffness, force_desired=force)
+    print(f"slope: B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, f_d {force} N; sliding: max |F| "
+          f"{s.max_force:.3f} N (paper {PAPER_SLOPE['max_force']}), max |T| {s.max_torque:.4f} N m (paper "
+          f"{PAPER_SLOPE['max_torque']}), in contact {100 * s.contact_share:.0f} %, RMS error x "
+          f"{s.rms_error[0] * 1e3:.2f} mm, y {s.rms_error[1] * 1e3:.2f} mm; touch peak {s.touch_force:.2f} N")
+    args.report.mkdir(parents=True, exist_ok=True)
+    report.plot_slope(args.report / "slope.png", s.run, PAPER_SLOPE)
+    print(f"report: {(args.report / 'slope.png').resolve()}")
+    return 0
+
+
 def register(sub) -> None:
     parser = sub.add_parser("experiment", help="run one of the paper's experiments on the simulator",
                             description=__doc__)
@@ -68,3 +125,14 @@ def register(sub) -> None:
     position.add_argument("--modes", nargs="+", choices=MODES, default=list(MODES))
     position.add_argument("--graph", action="store_true", help="also run the helix through the node graph")
     position.set_defaults(func=_run)
+    ilc = kinds.add_parser("ilc", help="impedance learning (Table 4, Figs. 22-24) and unknown obstacles")
+    ilc.add_argument("--report", type=Path, default=Path("report"), help="folder for CSV and PNG")
+    ilc.add_argument("--iterations", type=int, default=40, help="of the paper's law (default 40)")
+    ilc.add_argument("--improved-iterations", type=int, default=15, help="of the normalised law (default 15)")
+    ilc.set_defaults(func=_run_ilc)
+    slope = kinds.add_parser("slope", help="hybrid control on a slope of unknown pose (Fig. 25)")
+    slope.add_argument("--report", type=Path, default=Path("report"), help="folder for the PNG")
+    slope.add_argument("--damping", type=float, help="B_d of z [N s/m] (default: learnt first)")
+    slope.add_argument("--stiffness", type=float, help="K_d of z [N/m] (default: learnt first)")
+    slope.add_argument("--force", type=float, help="f_d along z [N] on the plate (default: the study's 0.5 N)")
+    slope.set_defaults(func=_run_slope)

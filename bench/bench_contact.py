@@ -1,0 +1,41 @@
+"""Contact experiment benchmark (``make bench``): wall time of the ILC experiment in-process, 40 iterations of the
+touch trial (5 s of robot time each) with the paper's law, against the issue's goal of 60 s; and the cost of one
+supervisor control step (impedance, learning sample, safety, workspace check) without the plant.
+"""
+from __future__ import annotations
+
+import os
+import platform
+import time
+
+import numpy as np
+
+from hexa_control.contact_experiment import impedance_defaults, run_ilc
+from hexa_control.hybrid import HybridSupervisor
+from hexa_control.ilc import IlcParams
+from hexa_control.safety import SafetyParams
+from hexa_kinematics import HexaKinematics
+
+
+def main() -> None:
+    kin = HexaKinematics()
+    print(f"ILC experiment, {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+          f"Python {platform.python_version()}")
+    t0 = time.perf_counter()
+    run = run_ilc(1.0, IlcParams(), 40, keep=(), kinematics=kin)
+    wall = time.perf_counter() - t0
+    print(f"40 iterations (200 s of robot time) in-process: {wall:.1f} s wall (goal <= 60 s), "
+          f"final force {run.logs[-1].final_force[2]:.2f} N")
+    sup = HybridSupervisor(impedance_defaults(kin, selection=(0, 0, 1, 0, 0, 0)), SafetyParams(), IlcParams(),
+                           lambda pose: kin.inverse(pose, valid_mask=True)[1])
+    home = np.asarray(kin.geometry.home_pose, dtype=float)
+    wrench = np.array([0.0, 0.0, 2.0, 0.0, 0.0, 0.0])
+    n = 5000
+    t0 = time.perf_counter()
+    for _ in range(n):
+        sup.step(home, home, wrench, 0.005)
+    print(f"one supervisor step: {(time.perf_counter() - t0) / n * 1e6:.0f} us")
+
+
+if __name__ == "__main__":
+    main()

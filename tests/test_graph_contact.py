@@ -1,0 +1,100 @@
+"""The hybrid supervisor in the sim graph on the PyBullet plant over real DDS (issue: impedance, ILC, hybrid):
+one learning trial through the graph agrees with the same trial in-process; the supervisor's services (tare
+forwarding, learning, collision latch and reset) and its live, validated parameters.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
+from graph_tools import poses, sim_graph, start, wait_until
+from sensor_msgs.msg import JointState
+from test_graph_pybullet import at_rest, call
+
+from hexa_control.contact_experiment import ContactSetup, run_ilc
+from hexa_description import load_geometry
+from hexa_msgs_py import names
+from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, stamp_to_seconds
+from hexa_msgs_py.probe import Probe, set_parameter
+
+pytestmark = [pytest.mark.slow, pytest.mark.graph]
+
+SUPERVISOR = "/hexa_supervisor"
+HOME = np.asarray(load_geometry().home_pose, dtype=float)
+
+
+def supervisor_diagnostics(probe: Probe) -> list[dict]:
+    return [{v.key: v.value for v in s.values} | {"message": s.message} for _, d in probe.take(names.DIAGNOSTICS)
+            for s in d.status if s.name == SUPERVISOR]
+
+
+def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
+    setup = ContactSetup()
+    trial, env = setup.trial, setup.environment
+    start_delay = 10.0
+    graph = sim_graph(tmp_path, backend="pybullet",
+                      hexa_plant={"environment": "flat", "surface_height": env.height,
+                                  "surface_stiffness": env.stiffness},
+                      hexa_supervisor={"selection": [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]},
+                      hexa_trajectory={"mode": "point_to_point", "segment_time": trial.segment,
+                                       "waypoints": trial.waypoints(HOME).ravel().tolist(),
+                                       "start_delay": start_delay})
+    probe = Probe({names.POSE_DESIRED: PoseStamped, names.POSE_REFERENCE: PoseStamped, names.JOINT_STATES: JointState,
+                   names.FT_WRENCH: WrenchStamped, names.TRUE_CONTACT_FORCE: Vector3Stamped,
+                   names.DIAGNOSTICS: DiagnosticArray})
+    launcher = start(graph)
+    try:
+        assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
+        t_first = time.monotonic()
+        assert wait_until(lambda: at_rest(probe), timeout=start_delay - 3.0) is not None, "the arms did not settle"
+        reply = call(probe, f"{SUPERVISOR}/zero_ft_sensor")
+        assert reply.success and "forwarded" in reply.message, reply.message
+        # one trial: from hold (0.5 s before the move) to the end of the dwell
+        time.sleep(max(t_first + start_delay - trial.hold - time.monotonic(), 0.0))
+        assert call(probe, f"{SUPERVISOR}/start_learning").success
+        t_trial = time.time()
+        time.sleep(trial.duration)
+        reply = call(probe, f"{SUPERVISOR}/stop_learning")
+        assert reply.success, reply.message
+        graph_log = dict(item.split("=", 1) for item in reply.message.split(", "))
+        wrench = [(stamp_to_seconds(m.header.stamp), msg_to_wrench(m)[2]) for _, m in probe.take(names.FT_WRENCH)]
+        fz = np.array([f for t, f in wrench if t_trial <= t <= t_trial + trial.duration])
+        true_force = np.array([msg_to_vector(m)[2] for _, m in probe.take(names.TRUE_CONTACT_FORCE)])
+        assert true_force.max() > 3.0, "the plate touched the obstacle"
+        # the compliance: while pressing, x_r sits above x_d
+        _, ref = poses(probe.take(names.POSE_REFERENCE))
+        _, des = poses(probe.take(names.POSE_DESIRED))
+        assert ref[-1, 2] - des[-1, 2] > 0.005, (ref[-1], des[-1])
+
+        # live parameters: an under-damped request is refused under 'reject' and projected under 'project'
+        assert set_parameter(probe, SUPERVISOR, "zeta_policy", "reject").successful
+        refused = set_parameter(probe, SUPERVISOR, "damping", [1000.0, 1000.0, 1.0, 1.0, 1.0, 1.0])
+        assert not refused.successful and "eq. 26" in refused.reason, refused.reason
+        # a collision threshold below the pressing force: retract, latch, report; reset releases it
+        z_before = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
+        assert set_parameter(probe, SUPERVISOR, "collision_force", 1.0).successful
+        assert wait_until(lambda: any("collision" in d["message"] for d in supervisor_diagnostics(probe)), 5.0)
+        z_after = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
+        assert z_after - z_before == pytest.approx(0.01, abs=0.003)   # retract_distance up the contact normal
+        assert set_parameter(probe, SUPERVISOR, "collision_force", 40.0).successful
+        reply = call(probe, f"{SUPERVISOR}/reset_collision")
+        assert reply.success and reply.message == "collision released", reply.message
+    finally:
+        codes = launcher.stop()
+        probe.close()
+    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+
+    local = run_ilc(1.0, iterations=1, setup=setup, keep=(1,))
+    log, trace = local.logs[0], local.traces[1]
+    # tolerances: the graph adds a transport delay of about one period per hop and this VM's stalls; the F/T noise
+    # differs (another seed position), so peaks differ by up to ~1 N
+    assert fz.max() == pytest.approx(trace.force[:, 2].max(), rel=0.2)
+    assert float(graph_log["peak_force"]) == pytest.approx(log.peak_force[2], rel=0.2)
+    assert float(graph_log["final_force"]) == pytest.approx(log.final_force[2], rel=0.2)
+    for name in ("damping", "stiffness"):
+        learnt_graph = 1000.0 - float(graph_log[f"next_{name}"])
+        learnt_local = 1000.0 - getattr(log, f"next_{name}")[2]
+        assert learnt_graph == pytest.approx(learnt_local, rel=0.3), name
