@@ -17,7 +17,7 @@ from hexa_msgs_py.graph import GraphError, load_graph
 def test_sim_graph_loads():
     graph = load_graph("sim")
     assert [n.name for n in graph.nodes] == ["hexa_plant", "hexa_kinematics"] + [
-        f"motor_{i}_pid" for i in range(1, 7)] + ["hexa_trajectory"]
+        f"motor_{i}_pid" for i in range(1, 7)] + ["hexa_supervisor", "hexa_trajectory"]
     args = graph.nodes[2].ros_args(graph.params_file)
     assert args[:3] == ["--ros-args", "-r", "__node:=motor_1_pid"]
     assert "motor_index:=1" in args
