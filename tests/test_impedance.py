@@ -232,3 +232,22 @@ def test_supervisor_rotates_the_wrench_into_the_base_frame():
             out = sup.step(pose, pose, np.concatenate([sensor, np.zeros(3)]), 0.005)
         outs.append(out[2] - pose[2])
     assert outs[0] > 0 and outs[1] == pytest.approx(outs[0], rel=1e-6)
+
+
+def test_within_trial_learning_moves_during_the_trial_only():
+    """Quantity 'within': B_d, K_d change sample by sample (Figs. 23-24), end_trial adds nothing; over one trial
+    the total step is the 'mean' law's (weights dt / trial duration, all samples in contact).
+    """
+    xe, xde, fe = trial_samples(1000.0, 1000.0)
+    learners = {q: ImpedanceLearning(IlcParams(quantity=q), [0, 0, 1000, 0, 0, 0], [0, 0, 1000, 0, 0, 0], Z)
+                for q in ("within", "mean")}
+    seen = []
+    for a, b, c in zip(xe, xde, fe, strict=True):
+        for learn in learners.values():
+            learn.observe([0, 0, a, 0, 0, 0], [0, 0, b, 0, 0, 0], [0, 0, c, 0, 0, 0], True, 0.005, len(xe) * 0.005)
+        seen.append(learners["within"].damping[2])
+    before_end = learners["within"].damping[2]
+    for learn in learners.values():
+        learn.end_trial()
+    assert len(set(seen)) > 100 and learners["within"].damping[2] == before_end
+    assert learners["within"].damping[2] == pytest.approx(learners["mean"].damping[2], rel=0.01)

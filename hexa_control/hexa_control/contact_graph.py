@@ -1,6 +1,7 @@
 """Impedance learning through the node graph: the sim graph on the PyBullet plant with a flat obstacle, the
-supervisor force-controlling z, the trajectory repeating the touch (down, dwell, up); each trial is framed by the
-supervisor's ~/start_learning and ~/stop_learning services, and the run is recorded in a rosbag2 bag.
+supervisor force-controlling z, the trajectory repeating the touch (down, dwell, up: one segment each); each
+trial, from the hold before the move to the end of the dwell, is framed by the supervisor's ~/start_learning and
+~/stop_learning services, and the run is recorded in a rosbag2 bag.
 """
 from __future__ import annotations
 
@@ -23,7 +24,8 @@ from .contact_experiment import ContactSetup
 
 __all__ = ["BAG_TOPICS", "run_contact_graph"]
 
-BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.PLATE_POSE, names.JOINT_STATES,
+# what the contact figures need (not /joint_states: the recorder is one more Python process on this 2-core machine)
+BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.PLATE_POSE,
               names.TRUE_CONTACT_FORCE, "/hexa_supervisor/impedance", "/hexa_supervisor/iteration")
 SUPERVISOR = "/hexa_supervisor"
 
@@ -45,9 +47,9 @@ def _call(probe: Probe, service: str, timeout: float = 10.0) -> Trigger.Response
 
 
 def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start_delay: float = 8.0,
-                      echo=print) -> list[dict[str, str]]:
+                      echo=print, node_log=lambda line: None) -> list[dict[str, str]]:
     """Launch the graph, tare, run ``trials`` learning trials, record ``bag`` (a new directory); returns the
-    supervisor's iteration logs (its ~/stop_learning answers as {key: value}).
+    supervisor's iteration logs (its ~/stop_learning answers as {key: value}). ``node_log`` hears the nodes' output.
     """
     setup = ContactSetup()
     trial, env = setup.trial, setup.environment
@@ -63,7 +65,7 @@ def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start
     logs = []
     probe = Probe({names.POSE_DESIRED: PoseStamped})
     with tempfile.TemporaryDirectory() as tmp:
-        launcher = Launcher(override(graph, Path(tmp), params), echo=lambda line: None)
+        launcher = Launcher(override(graph, Path(tmp), params), echo=node_log)
         echo("launching the sim graph with the hybrid supervisor (flat obstacle, z force-controlled) ...")
         with launcher, BagRecorder(bag, BAG_TOPICS) as recorder:
             if not probe.wait_for(names.POSE_DESIRED, 1, timeout=60):
@@ -72,10 +74,11 @@ def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start
             time.sleep(max(start_delay - 2.0, 0.0))   # the arms settle back from their unpowered sink
             reply = _call(probe, f"{SUPERVISOR}/zero_ft_sensor")
             echo(f"tare: {reply.message}")
-            time.sleep(max(t_first + start_delay - time.monotonic(), 0.0))
-            for k in range(trials):
+            for k in range(trials):   # each trial: the hold before the move, the move down and the dwell
+                cycle = t_first + start_delay + k * period
+                time.sleep(max(cycle - trial.hold - time.monotonic(), 0.0))
                 _call(probe, f"{SUPERVISOR}/start_learning")
-                time.sleep(max(t_first + start_delay + (k + 1) * period - time.monotonic(), 0.0))
+                time.sleep(max(cycle + 2 * trial.segment - time.monotonic(), 0.0))
                 reply = _call(probe, f"{SUPERVISOR}/stop_learning")
                 logs.append(dict(item.split("=", 1) for item in reply.message.split(", ") if "=" in item))
                 echo(f"graph trial {k + 1}: {reply.message}")

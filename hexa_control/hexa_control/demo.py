@@ -1,13 +1,14 @@
 """``make demo``: the kinematics demonstration, the sim graph (PyBullet plant) tracking one helix period, the
-plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), then the position-control
-study (identification, tuning, the helix in each PID mode in-process and through the graph), with a report.
-
-Writes report/helix_tracking.png and .csv, report/pybullet_plant.png and report/pybullet_robot.png (a rendering of
-the multibody), report/position_*.csv and .png (Tables 1-3, Figs. 16-21 analogues), and prints the figures.
+plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), the position-control
+study (identification, tuning, the helix in each PID mode in-process and through the graph), the force-control
+study (the impedance learning of Table 4, unknown obstacles, the slope of Fig. 25) and learning trials through the
+graph recorded in a bag whose figures ``hexa report`` rebuilds; then report/index.md with every table beside the
+paper's values and every figure.
 """
 from __future__ import annotations
 
 import argparse
+import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -27,7 +28,11 @@ from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, PlantConfig
 
 from . import plant_experiments as exp
-from .cli.experiment import run_position
+from .bag_report import read_bag, write_bag_report
+from .cli.experiment import run_contact, run_position
+from .contact_graph import run_contact_graph
+from .contact_study import format_contact_tables
+from .position_study import PAPER_TABLE3, format_tables
 from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
 
 
@@ -106,15 +111,74 @@ def run_plant_experiments(report_dir: Path) -> None:
         save_image(report_dir / "pybullet_robot.png", plant.render(640, 480))
 
 
+def write_index(folder: Path, helix: tuple[float, float], position: dict, contact: dict, graph_trials: list,
+                wall: float) -> Path:
+    """report/index.md: the tables (ours beside the paper's) and the figures of this run."""
+    study = position["study"]
+    table3 = study.helix
+    paper3 = "\n".join(f"{i + 1:5d} " + "  ".join(f"{PAPER_TABLE3[k][j][i]:8.5f}" for k in ("mse", "mae", "nrmse")
+                                                   for j in (0, 1)) for i in range(6))
+    ours3 = "\n".join(f"{i + 1:5d} " + "  ".join(f"{getattr(table3[mode].table(), k)[i]:8.5f}"
+                                                   for k in ("mse", "mae", "nrmse")
+                                                   for mode in ("settle_stop", "double_loop")) for i in range(6))
+    head3 = "motor   MSE normal  MSE double  MAE normal  MAE double NRMSE normal NRMSE double"
+    trials = "\n".join(f"{t.get('iteration')}: B_d {float(t['damping']):.1f} -> {float(t['next_damping']):.1f} N s/m, "
+                       f"K_d {float(t['stiffness']):.1f} -> {float(t['next_stiffness']):.1f} N/m, peak "
+                       f"{float(t['peak_force']):.2f} N, final {float(t['final_force']):.3f} N" for t in graph_trials)
+    figures = ["helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png", "position_sysid.png",
+               "position_steps.png", "position_helix.png", "ilc_force.png", "ilc_parameters.png", "slope.png",
+               "bag_contact.png"]
+    text = f"""# hexa: the paper reproduced on the simulated robot
+
+Made by `make demo` in {wall / 60:.1f} min. Paper: Hoang et al., hybrid force/position control of the Hexa robot with
+gradient-descent ILC (2019). Units: SI unless a column says otherwise; the paper's B_d, K_d are in N s/mm, N/mm.
+
+## The sim graph: one helix over DDS
+RMS plate error after the first second: {helix[0] * 1e3:.2f} mm by the encoders' FK, {helix[1] * 1e3:.2f} mm true.
+
+## Position control: Tables 1-3 (Table 1 = the plant's truth, Table 2 = the first gain set)
+```
+{format_tables(study)}
+```
+
+Table 3 side by side (deg^2, deg; ours first, then the paper's):
+```
+ours:
+{head3}
+{ours3}
+paper:
+{head3}
+{paper3}
+```
+
+## Force control: Table 4, unknown obstacles, the slope (Figs. 22-25)
+```
+{format_contact_tables(contact["study"])}
+```
+
+Learning trials through the node graph (normalised law; recorded in `contact_bag/`, figures by
+`hexa report report/contact_bag`):
+```
+{trials}
+```
+
+## Figures
+""" + "\n".join(f"![{name}]({name})" for name in figures if (folder / name).exists()) + "\n"
+    path = folder / "index.md"
+    path.write_text(text)
+    return path
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--report", type=Path, default=Path("report"))
     args = parser.parse_args(argv)
+    t0 = time.monotonic()
     kinematics_demo.main()
     print()
-    rms, rms_true = run_helix(args.report)
-    print(f"helix tracked through the node graph on the PyBullet plant: RMS plate error {rms * 1e3:.3f} mm by the "
-          f"encoders' FK, {rms_true * 1e3:.3f} mm true (after the first second)")
+    helix = run_helix(args.report)
+    print(f"helix tracked through the node graph on the PyBullet plant: RMS plate error {helix[0] * 1e3:.3f} mm by "
+          f"the encoders' FK, {helix[1] * 1e3:.3f} mm true (after the first second)")
     print()
     print("the PyBullet plant's experiments, in-process ...", flush=True)
     run_plant_experiments(args.report)
@@ -122,7 +186,19 @@ def main(argv: list[str] | None = None) -> None:
         print(f"report: {(args.report / name).resolve()}")
     print()
     print("position control (hexa experiment position --graph) ...", flush=True)
-    run_position(args.report, graph=True)
+    position = run_position(args.report, graph=True)
+    print()
+    print("force control (hexa experiment ilc, the slope) ...", flush=True)
+    contact = run_contact(args.report)
+    print()
+    bag = args.report / "contact_bag"
+    if bag.exists():
+        shutil.rmtree(bag)
+    graph_trials = run_contact_graph(bag)
+    for f in write_bag_report(read_bag(bag), args.report):
+        print(f"report: {f.resolve()}")
+    index = write_index(args.report, helix, position, contact, graph_trials, time.monotonic() - t0)
+    print(f"report: {index.resolve()}  ({(time.monotonic() - t0) / 60:.1f} min)")
 
 
 if __name__ == "__main__":

@@ -144,10 +144,18 @@ class HybridSupervisor:
         if self.learning.params.quantity == "within":
             adm.set_impedance(self.learning.damping, self.learning.stiffness)
 
-    def begin_trial(self) -> None:
-        """A trial starts now: the learning samples from its first contact on."""
+    def begin_trial(self) -> bool:
+        """A trial starts now: the learning samples from its first contact on. Out of contact the compliance
+        offset starts from 0, as in a trial from rest (with K_d near its floor an offset left from the last trial
+        would not decay and keep the plate off the surface); the reference then moves there at the speed limit.
+        Returns whether the offset was cleared.
+        """
         self.learning.begin_trial()
         self._touched = False
+        free = self.safety.state == "free"
+        if free:
+            self.admittance.reset()
+        return free
 
     def end_trial(self, restart: bool = True) -> IterationLog | None:
         """The trial is over: learn (when learning is on); the new B_d, K_d act from the next step. ``restart``:

@@ -4,8 +4,8 @@ trajectory (/plate/pose_desired, x_d) and the kinematics node (/plate/pose_refer
 It reads /plate/pose (x_c, FK of the encoders) and /ft_sensor/wrench (the tared F/T reading). With no axis
 force-controlled (``selection`` all 0, the sim graph's default) it forwards each x_d through the safety limits
 (speed, workspace); with force axes it runs the impedance at every wrench message. Without an F/T reading yet
-it does position control only and says so; when the readings stop for ``input_timeout`` it holds the last
-reference (never a made-up zero force) and reports an error.
+it does not command the force axes and says so; when x_c or the readings are older than ``input_timeout`` it
+holds the last reference, republished every HOLD_PERIOD (never a made-up zero force), and reports an error.
 
 Learning (B_d, K_d by the ILC of eq. 31): ``~/start_learning`` starts a trial, ``~/stop_learning`` ends it and
 learns from it; ``~/reset_learning`` goes back to the B_d, K_d parameters; ``~/reset_collision`` releases a latched
@@ -42,6 +42,9 @@ from .impedance import ImpedanceParams
 from .safety import SafetyParams
 
 __all__ = ["SupervisorNodeParams", "HybridSupervisorNode", "main"]
+
+HOLD_PERIOD = 0.05      # [s] without a fresh x_r the last one is republished this often (the PIDs time out at 0.5 s)
+IMPEDANCE_PERIOD = 0.05  # [s] ~/impedance at most this often (state for plots and bags, not for control)
 
 
 @dataclass(frozen=True)
@@ -97,6 +100,9 @@ class HybridSupervisorNode(Node):
                                  ("~/reset_collision", self._reset_collision)):
             self.create_service(Trigger, service, handler)
         self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft)
+        self._last_reference: tuple[np.ndarray, float] | None = None   # x_r and when it was published [s]
+        self._impedance_published = -np.inf
+        self.create_timer(HOLD_PERIOD, self._hold)
         self.create_timer(1.0, self._publish_diagnostics)
 
     # --- parameters ---------------------------------------------------------------------------------------
@@ -171,7 +177,7 @@ class HybridSupervisorNode(Node):
         force_axes = bool(self.core.admittance.selection.any())
         if now - received > timeout or (force_axes and self._wrench is not None and now - self._wrench[2] > timeout):
             self._status, self._level = f"x_c or the F/T reading is older than {timeout} s: holding", ERROR
-            return   # the kinematics node holds the last reference
+            return   # _hold republishes the last reference
         if self._wrench is None:
             wrench = np.zeros(6)   # used only when no axis is force-controlled (no force enters then)
             if force_axes:
@@ -192,9 +198,24 @@ class HybridSupervisorNode(Node):
                                                           else ""), OK
         stamp_msg = self.get_clock().now().to_msg()
         self._pub_ref.publish(pose_to_msg(x_r, stamp_msg))
+        self._last_reference = (x_r, now)
         if force_axes:
             self._pub_fe.publish(wrench_to_msg(st.force_error, stamp_msg, "task"))
-            self._publish_impedance()
+            if now - self._impedance_published >= IMPEDANCE_PERIOD:
+                self._impedance_published = now
+                self._publish_impedance()
+
+    def _hold(self) -> None:
+        """Hold: while no step publishes (stale inputs, a refused step), republish the last x_r so the robot stays
+        where it is (the PIDs stop commanding a stale reference, and the arms would sink unpowered).
+        """
+        if self._last_reference is None:
+            return
+        x_r, published = self._last_reference
+        now = now_seconds(self)
+        if now - published >= HOLD_PERIOD:
+            self._pub_ref.publish(pose_to_msg(x_r, self.get_clock().now().to_msg()))
+            self._last_reference = (x_r, now)
 
     def _publish_impedance(self) -> None:
         st = self.core.state
@@ -209,9 +230,10 @@ class HybridSupervisorNode(Node):
         self._trial_started = now_seconds(self)
         self.core.params = SupervisorParams(learning=self._learning_wanted,
                                             velocity_cutoff_hz=self.core.params.velocity_cutoff_hz)
-        self.core.begin_trial()
+        cleared = self.core.begin_trial()
         response.success = True
         response.message = (f"trial of iteration {self.core.learning.iteration} started"
+                            + ("" if cleared else " (in contact: the compliance offset is kept)")
                             + ("" if self._learning_wanted else " (parameter learning is false: it will not learn)"))
         return response
 

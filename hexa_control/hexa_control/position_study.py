@@ -22,8 +22,8 @@ from .position_loop import MODES
 from .sysid import ChirpParams, Identification, Sweep
 from .tuning import DEFAULT_TAU_C, RULES, Tuning, loop_margins, tune
 
-__all__ = ["StudyConfig", "StudyResult", "format_tables", "helix_gains", "run_study", "study_gains", "write_csv",
-           "write_report"]
+__all__ = ["PAPER_TABLE3", "StudyConfig", "StudyResult", "format_tables", "helix_gains", "run_study", "study_gains",
+           "write_csv", "write_report"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +59,16 @@ class StudyResult:
     margins: dict[str, list[tuple[float, float]]]  # as steps: (gain margin, phase margin [deg]) on the model
     gains: list[PidParams]                        # the helix's
     helix: dict[str, HelixRun] = field(default_factory=dict)
+
+
+# Table 3 of the paper per motor 1-6: (normal PID, double-loop PID) for MSE [deg^2], MAE [deg], NRMSE
+PAPER_TABLE3 = {
+    "mse": ((1.64230, 0.95313, 1.39438, 0.93740, 1.21030, 0.85714),
+            (0.24507, 0.22764, 0.23438, 0.22605, 0.23187, 0.22733)),
+    "mae": ((1.00289, 0.82670, 0.95088, 0.82503, 0.90147, 0.82351),
+            (0.33689, 0.33918, 0.33019, 0.33611, 0.33084, 0.34077)),
+    "nrmse": ((0.01917, 0.01460, 0.01468, 0.01203, 0.01343, 0.01135),
+              (0.00728, 0.00698, 0.00594, 0.00583, 0.00585, 0.00577))}
 
 
 def helix_gains(models: list[MotorModel], gains: list[PidGains], period: float) -> list[PidParams]:
