@@ -30,7 +30,15 @@ from std_srvs.srv import Trigger
 
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import MessageError, msg_to_pose, msg_to_wrench, pose_to_msg, stamp_to_seconds, wrench_to_msg
+from hexa_msgs_py.convert import (
+    MessageError,
+    msg_to_pose,
+    msg_to_wrench,
+    pose_to_msg,
+    seconds_to_stamp,
+    stamp_to_seconds,
+    wrench_to_msg,
+)
 from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
@@ -196,7 +204,10 @@ class HybridSupervisorNode(Node):
         else:
             self._status, self._level = f"{st.safety}" + (f"; reference clipped ({st.clipped})" if st.clipped
                                                           else ""), OK
-        stamp_msg = self.get_clock().now().to_msg()
+        # x_r is stamped with the time it is for (x_d's or the F/T reading's stamp), not with when it was computed:
+        # the kinematics node differentiates successive references over their stamps, and messages bunched by a
+        # stall would otherwise give it near-zero dt and huge rates (it did: bursts on the PyBullet helix)
+        stamp_msg = seconds_to_stamp(stamp)
         self._pub_ref.publish(pose_to_msg(x_r, stamp_msg))
         self._last_reference = (x_r, now)
         if force_axes:
