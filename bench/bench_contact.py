@@ -10,9 +10,10 @@ import time
 
 import numpy as np
 
-from hexa_control.contact_experiment import impedance_defaults, run_ilc
+from hexa_control.contact_experiment import run_ilc
 from hexa_control.hybrid import HybridSupervisor
 from hexa_control.ilc import IlcParams
+from hexa_control.impedance import impedance_defaults
 from hexa_control.safety import SafetyParams
 from hexa_kinematics import HexaKinematics
 

@@ -12,13 +12,13 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
 from graph_tools import poses, sim_graph, start, wait_until
 from sensor_msgs.msg import JointState
-from test_graph_pybullet import at_rest, call
+from test_graph_pybullet import at_rest
 
 from hexa_control.contact_experiment import ContactSetup, run_ilc
 from hexa_description import load_geometry
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, stamp_to_seconds
-from hexa_msgs_py.probe import Probe, set_parameter
+from hexa_msgs_py.probe import Probe, call_trigger, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -50,14 +50,14 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
         assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
         t_first = time.monotonic()
         assert wait_until(lambda: at_rest(probe), timeout=start_delay - 3.0) is not None, "the arms did not settle"
-        reply = call(probe, f"{SUPERVISOR}/zero_ft_sensor")
+        reply = call_trigger(probe, f"{SUPERVISOR}/zero_ft_sensor")
         assert reply.success and "forwarded" in reply.message, reply.message
         # one trial: from hold (0.5 s before the move) to the end of the dwell
         time.sleep(max(t_first + start_delay - trial.hold - time.monotonic(), 0.0))
-        assert call(probe, f"{SUPERVISOR}/start_learning").success
+        assert call_trigger(probe, f"{SUPERVISOR}/start_learning").success
         t_trial = time.time()
         time.sleep(trial.duration)
-        reply = call(probe, f"{SUPERVISOR}/stop_learning")
+        reply = call_trigger(probe, f"{SUPERVISOR}/stop_learning")
         assert reply.success, reply.message
         graph_log = dict(item.split("=", 1) for item in reply.message.split(", "))
         wrench = [(stamp_to_seconds(m.header.stamp), msg_to_wrench(m)[2]) for _, m in probe.take(names.FT_WRENCH)]
@@ -80,7 +80,7 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
         z_after = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
         assert z_after - z_before == pytest.approx(0.01, abs=0.003)   # retract_distance up the contact normal
         assert set_parameter(probe, SUPERVISOR, "collision_force", 40.0).successful
-        reply = call(probe, f"{SUPERVISOR}/reset_collision")
+        reply = call_trigger(probe, f"{SUPERVISOR}/reset_collision")
         assert reply.success and reply.message == "collision released", reply.message
     finally:
         codes = launcher.stop()

@@ -11,13 +11,12 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
 from graph_tools import joints, poses, sim_graph, start, tracking_error, wait_until
 from sensor_msgs.msg import JointState
-from std_srvs.srv import Trigger
 
 from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, pose_to_msg, stamp_to_seconds
-from hexa_msgs_py.probe import Probe
+from hexa_msgs_py.probe import Probe, call_trigger
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -32,17 +31,6 @@ def observer():
                  names.TRUE_CONTACT_FORCE: Vector3Stamped, names.DIAGNOSTICS: DiagnosticArray})
     yield obs
     obs.close()
-
-
-def call(observer: Probe, service: str, timeout: float = 10.0) -> Trigger.Response:
-    client = observer.node.create_client(Trigger, service)
-    try:
-        assert client.wait_for_service(timeout_sec=timeout), f"{service} not offered"
-        future = client.call_async(Trigger.Request())
-        assert wait_until(future.done, timeout) is not None, f"{service} did not answer"
-        return future.result()
-    finally:
-        observer.node.destroy_client(client)
 
 
 def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
@@ -91,7 +79,7 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         assert wait_until(lambda: at_rest(observer), timeout=start_delay - 3.0) is not None, "the arms did not settle"
         at_rest_wrench = wrenches(observer, 1.0).mean(axis=0)
         np.testing.assert_allclose(at_rest_wrench, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
-        reply = call(observer, names.ZERO_FT_SERVICE)
+        reply = call_trigger(observer, names.ZERO_FT_SERVICE)
         assert reply.success, reply.message
         np.testing.assert_allclose(wrenches(observer, 1.0).mean(axis=0), 0.0, atol=0.03)
         # ground truth vs FK of the encoders at rest: within the encoder's and the backlash's resolution
@@ -138,7 +126,7 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
         ft = np.array([msg_to_wrench(m) for _, m in observer.take(names.FT_WRENCH)][-20:]).mean(axis=0)
         assert ft[2] == pytest.approx(force[2] - TOOL_WEIGHT, abs=0.1)
         time.sleep(1.0)  # the reference goes stale: the PIDs stop commanding
-        reply = call(observer, names.RESET_SERVICE)
+        reply = call_trigger(observer, names.RESET_SERVICE)
         assert reply.success, reply.message
         observer.clear()
         assert observer.wait_for(names.JOINT_STATES, 2, timeout=5)

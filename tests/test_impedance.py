@@ -8,10 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hexa_control.contact_experiment import impedance_defaults
 from hexa_control.hybrid import HybridSupervisor
 from hexa_control.ilc import IlcParams, ImpedanceLearning
-from hexa_control.impedance import Admittance, ImpedanceParams, damping_ratio, project_zeta
+from hexa_control.impedance import Admittance, ImpedanceParams, damping_ratio, impedance_defaults, project_zeta
 from hexa_control.safety import ForceSafety, ReferenceShaper, SafetyParams
 from hexa_kinematics import HexaKinematics
 

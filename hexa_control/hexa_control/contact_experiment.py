@@ -18,7 +18,6 @@ import numpy as np
 import yaml
 from scipy.spatial.transform import Rotation
 
-from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py.graph import load_graph
 from hexa_sim.environment import Environment
@@ -26,14 +25,14 @@ from hexa_sim.plant import HexaPlant, PlantConfig
 
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams, IterationLog
-from .impedance import ImpedanceParams, apparent_inertia
+from .impedance import impedance_defaults
 from .pid import PidParams
 from .position_loop import LoopParams, PositionLoop
 from .safety import SafetyParams
 from .trajectory import PointToPoint
 
-__all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "graph_gains", "impedance_defaults",
-           "run_ilc", "run_slope", "run_trial"]
+__all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "graph_gains", "run_ilc", "run_slope",
+           "run_trial"]
 
 SETTLE = 0.3  # [s] at home before the tare
 Z_FORCE = (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # the touch and the slope: z force-controlled, the rest position
@@ -43,13 +42,6 @@ def graph_gains() -> list[PidParams]:
     """The six motor PIDs' parameters of the sim graph (its sim_params.yaml): the same numbers as the nodes."""
     params = yaml.safe_load(load_graph("sim").params_file.read_text())
     return [PidParams(**params[f"motor_{i}_pid"]["ros__parameters"]) for i in range(1, 7)]
-
-
-def impedance_defaults(kinematics: HexaKinematics, **overrides) -> ImpedanceParams:
-    """ImpedanceParams with M_d = the plate's apparent inertia at home (what the supervisor node uses)."""
-    g = kinematics.geometry
-    mass = apparent_inertia(g, load_motors(), kinematics.jacobian(g.home_pose))
-    return ImpedanceParams(**{"mass": tuple(float(m) for m in mass), **overrides})
 
 
 @dataclass(frozen=True)

@@ -11,14 +11,13 @@ from pathlib import Path
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped
-from std_srvs.srv import Trigger
 
 from hexa_description import load_geometry
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import load_graph, override
-from hexa_msgs_py.probe import Probe
+from hexa_msgs_py.probe import Probe, call_trigger
 
 from .contact_experiment import ContactSetup
 
@@ -28,22 +27,6 @@ __all__ = ["BAG_TOPICS", "run_contact_graph"]
 BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.PLATE_POSE,
               names.TRUE_CONTACT_FORCE, "/hexa_supervisor/impedance", "/hexa_supervisor/iteration")
 SUPERVISOR = "/hexa_supervisor"
-
-
-def _call(probe: Probe, service: str, timeout: float = 10.0) -> Trigger.Response:
-    client = probe.node.create_client(Trigger, service)
-    try:
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise RuntimeError(f"{service} is not offered")
-        future = client.call_async(Trigger.Request())
-        deadline = time.monotonic() + timeout
-        while not future.done() and time.monotonic() < deadline:
-            time.sleep(0.01)
-        if not future.done():
-            raise RuntimeError(f"{service} did not answer within {timeout} s")
-        return future.result()
-    finally:
-        probe.node.destroy_client(client)
 
 
 def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start_delay: float = 8.0,
@@ -72,14 +55,14 @@ def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start
                 raise RuntimeError("the trajectory node did not start")
             t_first = time.monotonic()
             time.sleep(max(start_delay - 2.0, 0.0))   # the arms settle back from their unpowered sink
-            reply = _call(probe, f"{SUPERVISOR}/zero_ft_sensor")
+            reply = call_trigger(probe, f"{SUPERVISOR}/zero_ft_sensor")
             echo(f"tare: {reply.message}")
             for k in range(trials):   # each trial: the hold before the move, the move down and the dwell
                 cycle = t_first + start_delay + k * period
                 time.sleep(max(cycle - trial.hold - time.monotonic(), 0.0))
-                _call(probe, f"{SUPERVISOR}/start_learning")
+                call_trigger(probe, f"{SUPERVISOR}/start_learning")
                 time.sleep(max(cycle + 2 * trial.segment - time.monotonic(), 0.0))
-                reply = _call(probe, f"{SUPERVISOR}/stop_learning")
+                reply = call_trigger(probe, f"{SUPERVISOR}/stop_learning")
                 logs.append(dict(item.split("=", 1) for item in reply.message.split(", ") if "=" in item))
                 echo(f"graph trial {k + 1}: {reply.message}")
             counts = dict(recorder.counts)

@@ -130,8 +130,9 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
                "bag_contact.png"]
     text = f"""# hexa: the paper reproduced on the simulated robot
 
-Made by `make demo` in {wall / 60:.1f} min. Paper: Hoang et al., hybrid force/position control of the Hexa robot with
-gradient-descent ILC (2019). Units: SI unless a column says otherwise; the paper's B_d, K_d are in N s/mm, N/mm.
+Made by `make demo` in {wall / 60:.1f} min. Paper: B.-P. Huynh, C.-W. Wu, Y.-L. Kuo, Force/Position Hybrid Control
+for a Hexa Robot Using Gradient Descent Iterative Learning Control Algorithm, IEEE Access 7, 2019. Units: SI unless
+a column says otherwise; Table 4 prints B_d, K_d in the paper's N s/mm, N/mm. What we chose and corrected: README.
 
 ## The sim graph: one helix over DDS
 RMS plate error after the first second: {helix[0] * 1e3:.2f} mm by the encoders' FK, {helix[1] * 1e3:.2f} mm true.

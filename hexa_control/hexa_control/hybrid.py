@@ -8,7 +8,8 @@ reading, and returns x_r = x_d + S x_i (eq. 15's input), shaped by the safety li
 * the admittance (hexa_control.impedance) turns it into the compliance offset x_i;
 * the learning (hexa_control.ilc) is fed x_e = x_d - x_c (eq. 18), x_e' (x_d' by backward difference, x_c' by
   backward difference through a first-order low-pass of ``velocity_cutoff_hz``: FK of the encoders is
-  quantised, ~0.3 mm per count) and f_e, from the trial's first contact to its end;
+  quantised, a count of one motor moves x_c by a fraction of a millimetre) and f_e, from the trial's first
+  contact to its end;
 * a collision retracts and holds (hexa_control.safety); every reference passes the speed limit and the
   workspace check.
 """

@@ -43,10 +43,9 @@ from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, ru
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
 
-from .contact_experiment import impedance_defaults
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams
-from .impedance import ImpedanceParams
+from .impedance import ImpedanceParams, impedance_defaults
 from .safety import SafetyParams
 
 __all__ = ["SupervisorNodeParams", "HybridSupervisorNode", "main"]

@@ -27,10 +27,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from hexa_description import Geometry, Motors, load_ft_sensor
+from hexa_description import Geometry, Motors, load_ft_sensor, load_motors
 from hexa_msgs_py.spec import spec
 
-__all__ = ["ZETA_POLICIES", "ImpedanceParams", "Admittance", "apparent_inertia", "damping_ratio", "project_zeta"]
+__all__ = ["ZETA_POLICIES", "ImpedanceParams", "Admittance", "apparent_inertia", "damping_ratio", "impedance_defaults",
+           "project_zeta"]
 
 ZETA_POLICIES = ("project", "reject")
 _SIX = 6
@@ -127,6 +128,15 @@ def apparent_inertia(geometry: Geometry, motors: Motors, jacobian: tuple[np.ndar
         r = np.asarray(offset, dtype=float)
         rot = rot + mass * (r @ r - r ** 2)  # parallel axes about {P}'s origin
     return np.diag(jac.T @ np.diag(chain) @ jac) + np.concatenate([[body_mass] * 3, rot])
+
+
+def impedance_defaults(kinematics, **overrides) -> ImpedanceParams:
+    """ImpedanceParams with M_d = the plate's apparent inertia at home (``kinematics`` a HexaKinematics), the rest
+    from ``overrides`` or the defaults: what the supervisor node and the experiments use.
+    """
+    g = kinematics.geometry
+    mass = apparent_inertia(g, load_motors(), kinematics.jacobian(g.home_pose))
+    return ImpedanceParams(**{"mass": tuple(float(m) for m in mass), **overrides})
 
 
 class Admittance:

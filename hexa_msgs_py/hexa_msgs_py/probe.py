@@ -12,7 +12,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-__all__ = ["Probe", "set_parameter"]
+__all__ = ["Probe", "call_trigger", "set_parameter"]
 
 
 class Probe:
@@ -71,6 +71,27 @@ class Probe:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
+
+
+def call_trigger(probe: Probe, service: str, timeout: float = 10.0):
+    """Call a std_srvs/Trigger ``service`` from the probe's node; returns its response. TimeoutError when the
+    service is not offered or does not answer within ``timeout`` [s].
+    """
+    from std_srvs.srv import Trigger
+
+    client = probe.node.create_client(Trigger, service)
+    try:
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise TimeoutError(f"{service} is not offered")
+        future = client.call_async(Trigger.Request())
+        deadline = time.monotonic() + timeout
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        if not future.done():
+            raise TimeoutError(f"{service} did not answer within {timeout} s")
+        return future.result()
+    finally:
+        probe.node.destroy_client(client)
 
 
 def set_parameter(probe: Probe, node_name: str, name: str, value, timeout: float = 10.0):
