@@ -73,9 +73,9 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         for topic, count in ((names.FT_WRENCH, 50), (names.POSE_DESIRED, 1), (names.TRUE_PLATE_POSE, 1)):
             assert observer.wait_for(topic, count, timeout=40), f"{topic}\n" + "\n".join(launcher.lines[-30:])
         t_first = time.monotonic()
-        # the PIDs pull the arms back from where they sank while unpowered (the gearbox friction is below their
-        # gravity load; on a fresh clone the kinematics node's first start compiles its kernels, so that lasts)
-        # onto the start pose: wait until every motor holds within one count over half a second
+        # the PIDs hold their start angles until the first reference, then take the start pose (the arms sink
+        # wherever they are unpowered: the gearbox friction is below their load; the plant runs before the PIDs
+        # are up): wait until every motor holds within one count over half a second
         assert wait_until(lambda: at_rest(observer), timeout=start_delay - 3.0) is not None, "the arms did not settle"
         at_rest_wrench = wrenches(observer, 1.0).mean(axis=0)
         np.testing.assert_allclose(at_rest_wrench, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
@@ -132,8 +132,8 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
         assert observer.wait_for(names.JOINT_STATES, 2, timeout=5)
         after = joints(observer.take(names.JOINT_STATES))[1][0]
         # home, with each rotor half the backlash behind its arm, read in whole encoder counts (not the states
-        # before the press: unpowered until the first reference, the arms sink, the gearbox friction being below
-        # their gravity load)
+        # before the press: they depend on how far the arms sank before the PIDs were up, the gearbox friction
+        # being below their gravity load)
         np.testing.assert_allclose(after, kin.inverse(GEOMETRY.home_pose) - 0.0087 / 2, atol=0.0065)
     finally:
         codes = launcher.stop()

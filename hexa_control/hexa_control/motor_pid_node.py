@@ -3,11 +3,13 @@
 
 The loop runs on each /joint_states message, at most once per 1/rate_hz of measurement time (so the command
 follows the measurement with the least delay), with dt from the message stamps. The reference, which comes
-at the trajectory's lower rate, is extrapolated to the measurement's stamp with its velocity. No command is
-sent before a reference arrives or when the reference is older than ``reference_timeout``: the plant's
-command timeout then applies 0 V. Gains default to Table 2 (motors.yaml), kff to a/c of Table 1 and the
-settle tolerances to half an encoder count; all change live (a new mode starts afresh). Diagnostics say which
-mode, phase (tracking / driving / stopped) and loop (1, or 2 for a double-loop correction) the motor is in.
+at the trajectory's lower rate, is extrapolated to the measurement's stamp with its velocity. Until the first
+reference arrives the loop holds the first measured angle (``hold_at_start``, as a controller holds its position
+on activation: unpowered, the arms sink, the gearbox friction being below their load). No command is sent when
+the reference is older than ``reference_timeout``: the plant's command timeout then applies 0 V. Gains default
+to Table 2 (motors.yaml), kff to a/c of Table 1 and the settle tolerances to half an encoder count; all change
+live (a new mode starts afresh). Diagnostics say which mode, phase (tracking / driving / stopped) and loop (1, or 2
+for a double-loop correction) the motor is in.
 """
 from __future__ import annotations
 
@@ -30,10 +32,13 @@ from .position_loop import LoopParams, PositionLoop, encoder_defaults, extrapola
 
 __all__ = ["MotorPidNode", "main"]
 
+HOLDING = "holding the start angle (no reference yet)"
+
 
 @dataclass(frozen=True)
 class MotorSelection:
     motor_index: int = spec(1, "which motor this node controls (1..6)", low=1, high=6, read_only=True)
+    hold_at_start: bool = spec(True, "before the first reference, hold the first measured angle", read_only=True)
     publish_state: bool = spec(False, "publish ~/state after each command (stamp of the measurement used, "
                                       "position = reference [rad], velocity = its rate, effort = command [V])",
                                read_only=True)
@@ -58,6 +63,8 @@ class MotorPidNode(Node):
         self._last_meas_time: float | None = None
         self._last_command = 0.0
         self._status = "waiting for a reference"
+        self._hold_at_start = selection.hold_at_start
+        self._start_angle: float | None = None   # the first measured angle, held until a reference arrives
         self._dropped = 0
         self._commanded_at: float | None = None
         self._pub = self.create_publisher(Float64, names.motor_command(i), qos.COMMAND_QOS)
@@ -90,16 +97,22 @@ class MotorPidNode(Node):
         if picked is None:
             self._dropped += 1
             return
-        if self._reference is None:
-            return
         t = stamp_to_seconds(msg.header.stamp)
+        if self._reference is None:
+            if not self._hold_at_start:
+                return
+            if self._start_angle is None:
+                self._start_angle = picked[0]
+            reference = (self._start_angle, 0.0, t, now_seconds(self))
+        else:
+            reference = self._reference
         prev = self._last_meas_time
         if prev is not None and t <= prev:  # time went back (plant restarted, bag replay): start afresh
             prev = None
         params = self.loop.pid.params
         if prev is not None and t - prev < 0.8 / params.rate_hz:  # 20 % margin for stamp jitter
             return
-        ref, ref_vel, ref_stamp, received = self._reference
+        ref, ref_vel, ref_stamp, received = reference
         if now_seconds(self) - received > params.reference_timeout:
             self._status = "reference timed out: not commanding"
             self._last_meas_time = None  # the loop restarts from scratch when the reference comes back
@@ -114,7 +127,7 @@ class MotorPidNode(Node):
         # velocity, over at most reference_timeout, instead of holding a staircase
         ref_now = extrapolate(ref, ref_vel, ref_stamp, t, params.reference_timeout)
         self._last_command = self.loop.update(t, ref_now, picked[0], dt, ref_vel)
-        self._status = "tracking"
+        self._status = "tracking" if self._reference is not None else HOLDING
         self._commanded_at = now_seconds(self)
         self._pub.publish(Float64(data=self._last_command))
         if self._pub_state is not None:
@@ -124,7 +137,7 @@ class MotorPidNode(Node):
     def _publish_diagnostics(self) -> None:
         if self._commanded_at is not None and now_seconds(self) - self._commanded_at > 1.0:
             self._status = "no measurement for over 1 s: not commanding"
-        level = OK if self._status == "tracking" else WARN
+        level = OK if self._status in ("tracking", HOLDING) else WARN
         state, gains = self.loop.state, self.loop.pid.params
         self._pub_diag.publish(diagnostic_array(self, level, self._status, {
             "joint": self.joint, "mode": state.mode, "phase": state.phase, "loop": state.loop,
