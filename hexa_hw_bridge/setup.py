@@ -16,5 +16,5 @@ setup(
     maintainer_email="hexa@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["hexa_board_emulator = hexa_hw_bridge.emulator:main"]},
 )

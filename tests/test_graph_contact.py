@@ -38,7 +38,8 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
     graph = sim_graph(tmp_path, backend="pybullet",
                       hexa_plant={"environment": "flat", "surface_height": env.height,
                                   "surface_stiffness": env.stiffness},
-                      hexa_supervisor={"selection": [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]},
+                      hexa_supervisor={"selection": [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                                       "collision_force": setup.safety.collision_force},
                       hexa_trajectory={"mode": "point_to_point", "segment_time": trial.segment,
                                        "waypoints": trial.waypoints(HOME).ravel().tolist(),
                                        "start_delay": start_delay})
@@ -74,12 +75,13 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
         refused = set_parameter(probe, SUPERVISOR, "damping", [1000.0, 1000.0, 1.0, 1.0, 1.0, 1.0])
         assert not refused.successful and "eq. 26" in refused.reason, refused.reason
         # a collision threshold below the pressing force: retract, latch, report; reset releases it
+        assert not any("collision" in d["message"] for d in supervisor_diagnostics(probe)), "a collision in the trial"
         z_before = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
         assert set_parameter(probe, SUPERVISOR, "collision_force", 1.0).successful
         assert wait_until(lambda: any("collision" in d["message"] for d in supervisor_diagnostics(probe)), 5.0)
         z_after = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
         assert z_after - z_before == pytest.approx(0.01, abs=0.003)   # retract_distance up the contact normal
-        assert set_parameter(probe, SUPERVISOR, "collision_force", 40.0).successful
+        assert set_parameter(probe, SUPERVISOR, "collision_force", setup.safety.collision_force).successful
         reply = call_trigger(probe, f"{SUPERVISOR}/reset_collision")
         assert reply.success and reply.message == "collision released", reply.message
     finally:

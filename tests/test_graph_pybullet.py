@@ -111,7 +111,7 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
     contact force the ground truth reports; the reset service brings the robot home.
     """
     kin = HexaKinematics()
-    graph = sim_graph(tmp_path, drop=("hexa_trajectory",), backend="pybullet",
+    graph = sim_graph(tmp_path, drop=("hexa_trajectory", "hexa_supervisor"), backend="pybullet",
                       hexa_plant={"environment": "flat", "surface_height": -0.337, "ft_noise_scale": 0.0})
     launcher = start(graph)
     pub = observer.node.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)

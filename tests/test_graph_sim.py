@@ -171,7 +171,7 @@ def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
 
 def test_unreachable_reference_holds_the_last_valid_one(tmp_path, observer):
     kin = HexaKinematics()
-    graph = sim_graph(tmp_path, drop=("hexa_trajectory",))
+    graph = sim_graph(tmp_path, drop=("hexa_trajectory", "hexa_supervisor"))
     launcher = start(graph)
     pub = observer.node.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
     try:

@@ -1,0 +1,148 @@
+"""The Arminno board's side of the protocol (PROTOCOL.md) as the emulator runs it: the firmware's state machine
+with the six motors of Table 1 (hexa_sim.motor_model, eq. 24), encoder counting, the watchdog and the e-stop.
+No I/O here: :meth:`Board.receive` takes the host's bytes, :meth:`Board.tick` advances to a time and returns
+the bytes the board sends (the emulator process moves them through a pseudo-terminal).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexa_description import load_motors
+from hexa_sim.motor_model import MotorBank
+
+from . import protocol as p
+
+__all__ = ["BoardConfig", "Board"]
+
+
+@dataclass(frozen=True)
+class BoardConfig:
+    control_rate_hz: float = 200.0   # Feedback rate [Hz]
+    physics_dt: float = 0.001        # motor model step [s]
+    watchdog: float = 0.05           # [s] without a valid host frame: motors off, WATCHDOG
+    status_rate_hz: float = 10.0
+    version: int = p.PROTOCOL_VERSION   # what HelloAck reports (another value emulates mismatched firmware)
+    schema: int = p.SCHEMA_HASH
+    firmware: int = 0x0001_0000
+    board_id: int = 0x4858
+
+    def __post_init__(self) -> None:
+        if not (0 < self.control_rate_hz <= 5000 and 0 < self.physics_dt <= 0.01 and 0 < self.watchdog <= 10):
+            raise ValueError(f"need 0 < control_rate_hz <= 5000, 0 < physics_dt <= 0.01 s, 0 < watchdog <= 10 s, "
+                             f"got {self.control_rate_hz}, {self.physics_dt}, {self.watchdog}")
+
+
+class Board:
+    """The emulated board from its boot at time ``now`` [s]; the motors start at ``theta0`` [rad]."""
+
+    def __init__(self, config: BoardConfig, theta0, now: float) -> None:
+        self.config = config
+        motors = load_motors()
+        self.resolution = motors.encoder_resolution
+        self.motors = MotorBank(motors, config.physics_dt, np.asarray(theta0, dtype=float))
+        self._boot_state(now)
+
+    def _boot_state(self, now: float) -> None:
+        self.boot = now
+        self.sim_time = now
+        self.handshaken = False
+        self.state = p.BoardState.DISABLED
+        self.faults = 0
+        self.voltage = np.zeros(6)
+        self.command_seq = 0
+        self.last_host_frame = now
+        self.rx_frames = 0
+        self.rx_errors_seen = 0
+        self._seq = 0
+        self._next_feedback = now
+        self._next_status = now
+        self._reported = (self.state, self.faults)
+        self.decoder = p.Decoder()
+
+    def reboot(self, now: float) -> None:
+        """Power-cycle the firmware (the motors keep their angles; the encoders count from the homed zero)."""
+        self._boot_state(now)
+
+    # --- host -> board ------------------------------------------------------------------------------------
+    def receive(self, data: bytes, now: float) -> bytes:
+        """Take bytes from the host at ``now``; returns the immediate answers (HelloAck, Status on a change)."""
+        out = bytearray()
+        for seq, message in self.decoder.feed(data):
+            self.rx_frames += 1
+            self.last_host_frame = now
+            out += self._handle(seq, message)
+        if self.decoder.stats.dropped != self.rx_errors_seen:
+            self.rx_errors_seen = self.decoder.stats.dropped
+            self.faults |= p.FaultFlags.RX_ERROR
+        return bytes(out)
+
+    def _handle(self, seq: int, message) -> bytes:
+        cfg = self.config
+        if isinstance(message, p.Hello):
+            self.handshaken = True
+            return self._send(p.HelloAck(cfg.version, cfg.schema, cfg.firmware, cfg.board_id))
+        if not self.handshaken:
+            return b""
+        if isinstance(message, p.EStop):
+            self._estop()
+        elif isinstance(message, p.EStopReset):
+            if self.state == p.BoardState.ESTOP:
+                self.state = p.BoardState.DISABLED
+                self.faults &= ~p.FaultFlags.ESTOP
+        elif isinstance(message, p.Enable):
+            if self.state != p.BoardState.ESTOP:
+                self.state = p.BoardState.ENABLED
+                self.faults &= ~p.FaultFlags.WATCHDOG
+        elif isinstance(message, p.Disable):
+            self._off(p.BoardState.DISABLED)
+        elif isinstance(message, p.Command) and self.state == p.BoardState.ENABLED:
+            self.voltage = np.asarray(message.millivolts, dtype=float) * 1e-3
+            self.command_seq = seq
+        return b""
+
+    def _off(self, state: int) -> None:
+        self.state = state
+        self.voltage = np.zeros(6)
+
+    def _estop(self) -> None:
+        self._off(p.BoardState.ESTOP)
+        self.faults |= p.FaultFlags.ESTOP
+
+    # --- time ---------------------------------------------------------------------------------------------
+    def counts(self) -> tuple[int, ...]:
+        """Encoder counts from the arms' zero angle (theta = 0 of eq. 3, set at homing)."""
+        return tuple(int(c) for c in np.floor(self.motors.theta / self.resolution))
+
+    def _send(self, message) -> bytes:
+        frame = p.encode(message, self._seq)
+        self._seq = (self._seq + 1) & 0xFFFF
+        return frame
+
+    def _time_us(self, now: float) -> int:
+        return int((now - self.boot) * 1e6) & 0xFFFF_FFFF
+
+    def tick(self, now: float) -> bytes:
+        """Advance the motors and the firmware to ``now`` [s]; returns the frames due (Feedback, Status)."""
+        cfg = self.config
+        steps = int(math.floor((now - self.sim_time) / cfg.physics_dt))
+        if steps > 0:
+            self.motors.step(self.voltage, steps)
+            self.sim_time += steps * cfg.physics_dt
+        if self.state == p.BoardState.ENABLED and now - self.last_host_frame > cfg.watchdog:
+            self._off(p.BoardState.DISABLED)
+            self.faults |= p.FaultFlags.WATCHDOG
+        out = bytearray()
+        if now >= self._next_feedback:
+            out += self._send(p.Feedback(self._time_us(now), self.counts(), self.faults, self.command_seq & 0xFFFF))
+            self._next_feedback = max(self._next_feedback + 1.0 / cfg.control_rate_hz, now - 0.5 / cfg.control_rate_hz)
+        changed = (self.state, self.faults) != self._reported
+        if now >= self._next_status or changed:
+            out += self._send(p.Status(self.state, self.faults, self.rx_frames & 0xFFFF,
+                                       self.rx_errors_seen & 0xFFFF))
+            self.faults &= ~p.FaultFlags.RX_ERROR   # reported once
+            self._reported = (self.state, self.faults)
+            self._next_status = now + 1.0 / cfg.status_rate_hz
+        return bytes(out)

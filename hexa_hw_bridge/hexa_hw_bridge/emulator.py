@@ -1,0 +1,212 @@
+"""``hexa_board_emulator``: the Arminno board (hexa_hw_bridge.board) in a process of its own, on the master side of
+a pseudo-terminal pair, so the bridge talks to it through a real tty with pyserial. ``--link`` is a symlink to
+the slave device (what the bridge opens, as it would /dev/ttyUSB0).
+
+The emulator moves bytes at the UART's speed (baud / 10 bytes a second each way) and injects faults: bit errors
+at ``--bit-error-rate`` and dropped bytes at ``--drop-rate`` on both directions (seeded), and on signals a frozen
+board (SIGUSR1: no reads, no ticks, no writes for ``--freeze-seconds``), a reboot (SIGUSR2) and an unplug (SIGHUP:
+the pty closes and the link disappears for ``--unplug-seconds``, then a new pty appears at the same link).
+SIGINT or SIGTERM ends it.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import time
+import tty
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hexa_description import load_geometry
+from hexa_kinematics import HexaKinematics
+
+from . import protocol as p
+from .board import Board, BoardConfig
+
+__all__ = ["LinkFaults", "Throttle", "PtyLink", "Emulator", "main"]
+
+LOOP_PERIOD = 0.0005  # [s]
+
+
+class LinkFaults:
+    """Bit errors (each bit flipped with probability ``bit_error_rate``) and dropped bytes (``drop_rate``)."""
+
+    def __init__(self, bit_error_rate: float, drop_rate: float, seed: int) -> None:
+        if not (0.0 <= bit_error_rate < 0.1 and 0.0 <= drop_rate < 0.5):
+            raise ValueError(f"need 0 <= bit_error_rate < 0.1 and 0 <= drop_rate < 0.5, got {bit_error_rate}, "
+                             f"{drop_rate}")
+        self.bit_error_rate, self.drop_rate = bit_error_rate, drop_rate
+        self._rng = np.random.default_rng(seed)
+        self.flipped = self.dropped = 0
+
+    def apply(self, data: bytes) -> bytes:
+        if not data or (self.bit_error_rate == 0.0 and self.drop_rate == 0.0):
+            return data
+        arr = np.frombuffer(data, dtype=np.uint8).copy()
+        if self.bit_error_rate:
+            bits = self._rng.random((len(arr), 8)) < self.bit_error_rate
+            self.flipped += int(bits.sum())
+            arr ^= np.packbits(bits, axis=1, bitorder="little")[:, 0]
+        if self.drop_rate:
+            keep = self._rng.random(len(arr)) >= self.drop_rate
+            self.dropped += int((~keep).sum())
+            arr = arr[keep]
+        return arr.tobytes()
+
+
+class Throttle:
+    """A byte budget refilled at ``baud / 10`` bytes per second (8N1), capped at 64 bytes of burst."""
+
+    def __init__(self, baud: int, now: float) -> None:
+        self.rate = baud / 10.0
+        self._budget = 0.0
+        self._last = now
+
+    def allow(self, now: float, wanted: int) -> int:
+        self._budget = min(self._budget + (now - self._last) * self.rate, max(64.0, self.rate * 0.002))
+        self._last = now
+        n = min(wanted, int(self._budget))
+        self._budget -= n
+        return n
+
+
+class PtyLink:
+    """A pseudo-terminal pair whose slave is published at ``link`` (a symlink)."""
+
+    def __init__(self, link: Path) -> None:
+        self.link = link
+        self.master, self._slave = os.openpty()
+        tty.setraw(self._slave)   # no line discipline: bytes pass unchanged
+        os.set_blocking(self.master, False)
+        tmp = link.with_name(link.name + ".new")
+        tmp.unlink(missing_ok=True)
+        tmp.symlink_to(os.ttyname(self._slave))
+        os.replace(tmp, link)
+
+    def close(self) -> None:
+        self.link.unlink(missing_ok=True)
+        for fd in (self.master, self._slave):
+            os.close(fd)
+
+
+@dataclass(frozen=True)
+class EmulatorParams:
+    link: Path
+    baud: int = 115200
+    bit_error_rate: float = 0.0
+    drop_rate: float = 0.0
+    seed: int = 0
+    freeze_seconds: float = 2.0
+    unplug_seconds: float = 1.0
+    board: BoardConfig = BoardConfig()
+
+
+class Emulator:
+    """The loop: bytes in (throttled, faulted) -> board -> bytes out (faulted, throttled)."""
+
+    def __init__(self, params: EmulatorParams) -> None:
+        self.params = params
+        now = time.monotonic()
+        theta0 = HexaKinematics(load_geometry()).inverse(load_geometry().home_pose)
+        self.board = Board(params.board, theta0, now)
+        self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
+        self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
+        self.link: PtyLink | None = PtyLink(Path(params.link))
+        self._in, self._out = Throttle(params.baud, now), Throttle(params.baud, now)
+        self._pending = bytearray()   # board -> host bytes not yet through the UART
+        self._inbox = bytearray()     # host -> board bytes not yet through the UART
+        self._frozen_until = 0.0
+        self._unplugged_until = 0.0
+        self._stop = False
+        self._requests: list[str] = []
+
+    def request(self, what: str) -> None:
+        """'freeze', 'reboot', 'unplug' or 'stop' (from a signal handler: acted on in the loop)."""
+        self._requests.append(what)
+
+    def _act(self, now: float) -> None:
+        while self._requests:
+            what = self._requests.pop(0)
+            if what == "freeze":
+                self._frozen_until = now + self.params.freeze_seconds
+            elif what == "reboot":
+                self.board.reboot(now)
+                self._pending.clear()
+                self._inbox.clear()
+            elif what == "unplug" and self.link is not None:
+                self.link.close()
+                self.link = None
+                self._pending.clear()
+                self._inbox.clear()
+                self._unplugged_until = now + self.params.unplug_seconds
+            elif what == "stop":
+                self._stop = True
+
+    def step(self, now: float) -> None:
+        self._act(now)
+        if self.link is None:
+            if now >= self._unplugged_until:
+                self.link = PtyLink(Path(self.params.link))
+            self.board.tick(now)   # the board runs on (its watchdog sees no host); its output goes nowhere
+            return
+        if now < self._frozen_until:
+            return
+        try:
+            data = os.read(self.link.master, 4096)
+        except BlockingIOError:
+            data = b""
+        except OSError:   # EIO: nobody has the slave open (it stays open here, so this is rare)
+            data = b""
+        self._inbox += data
+        n = self._in.allow(now, len(self._inbox))   # bytes beyond the UART's speed have not arrived yet
+        answers = self.board.receive(self.faults_in.apply(bytes(self._inbox[:n])), now) if n else b""
+        del self._inbox[:n]
+        self._pending += self.faults_out.apply(answers + self.board.tick(now))
+        n = self._out.allow(now, len(self._pending))
+        if n:
+            try:
+                os.write(self.link.master, bytes(self._pending[:n]))
+            except OSError:   # the tty's buffer is full (nobody reads): like a UART, the bytes are gone
+                pass
+            del self._pending[:n]
+
+    def run(self) -> None:
+        try:
+            while not self._stop:
+                self.step(time.monotonic())
+                time.sleep(LOOP_PERIOD)
+        finally:
+            if self.link is not None:
+                self.link.close()
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="hexa_board_emulator", description=__doc__.splitlines()[0])
+    parser.add_argument("--link", type=Path, required=True, help="path of the symlink to the tty (e.g. /tmp/hexa_tty)")
+    parser.add_argument("--baud", type=int, default=115200, choices=(115200, 1_000_000))
+    parser.add_argument("--bit-error-rate", type=float, default=0.0)
+    parser.add_argument("--drop-rate", type=float, default=0.0)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--freeze-seconds", type=float, default=2.0)
+    parser.add_argument("--unplug-seconds", type=float, default=1.0)
+    parser.add_argument("--watchdog", type=float, default=0.05, help="firmware watchdog [s]")
+    parser.add_argument("--rate", type=float, default=200.0, help="Feedback rate [Hz]")
+    parser.add_argument("--schema", type=lambda s: int(s, 0), default=p.SCHEMA_HASH,
+                        help="schema hash to report (another value emulates mismatched firmware)")
+    args = parser.parse_args(argv)
+    emulator = Emulator(EmulatorParams(
+        link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
+        freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds,
+        board=BoardConfig(control_rate_hz=args.rate, watchdog=args.watchdog, schema=args.schema)))
+    for sig, what in ((signal.SIGUSR1, "freeze"), (signal.SIGUSR2, "reboot"), (signal.SIGHUP, "unplug"),
+                      (signal.SIGINT, "stop"), (signal.SIGTERM, "stop")):
+        signal.signal(sig, lambda *_, w=what: emulator.request(w))
+    print(f"board emulator on {args.link} ({os.path.realpath(args.link)}), {args.baud} baud", flush=True)
+    emulator.run()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,113 @@
+"""The emulated board's firmware logic (hexa_hw_bridge.board): handshake, commands, watchdog, e-stop latch, reboot,
+driven by simulated time (no tty, no processes).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexa_hw_bridge import protocol as p
+from hexa_hw_bridge.board import Board, BoardConfig
+
+HOME = np.full(6, 0.56)
+
+
+class Host:
+    """Frames to the board and what came back, on a simulated clock."""
+
+    def __init__(self, config: BoardConfig = BoardConfig()) -> None:
+        self.now = 0.0
+        self.board = Board(config, HOME, self.now)
+        self.decoder = p.Decoder()
+        self.seq = 0
+        self.received: list = []
+
+    def send(self, *messages) -> None:
+        for m in messages:
+            self._take(self.board.receive(p.encode(m, self.seq), self.now))
+            self.seq += 1
+
+    def run(self, seconds: float, command=None, every: float = 0.005) -> None:
+        end = self.now + seconds
+        while self.now < end - 1e-12:
+            if command is not None:
+                self.send(p.Command(command))
+            self.now += every
+            self._take(self.board.tick(self.now))
+
+    def _take(self, data: bytes) -> None:
+        self.received += [m for _, m in self.decoder.feed(data)]
+
+    def last(self, kind):
+        return next(m for m in reversed(self.received) if isinstance(m, kind))
+
+
+def test_handshake_then_commands_move_the_motors():
+    host = Host()
+    host.send(p.Enable())
+    host.run(0.2, command=(3000,) * 6)
+    assert host.board.state == p.BoardState.DISABLED   # no Hello yet: Enable and Command are ignored
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())
+    ack = host.last(p.HelloAck)
+    assert (ack.version, ack.schema) == (p.PROTOCOL_VERSION, p.SCHEMA_HASH)
+    before = host.last(p.Feedback).counts
+    host.run(0.5, command=(3000,) * 6)
+    after = host.last(p.Feedback)
+    # eq. (24) at 3 V: about c/a * 3 V = 3.2 rad/s once up to speed, ~1.5 rad in 0.5 s = ~240 counts
+    assert all(200 < a - b < 300 for a, b in zip(after.counts, before, strict=True))
+    assert after.command_seq == host.seq - 1
+    assert len([m for m in host.received if isinstance(m, p.Feedback)]) == pytest.approx(0.7 * 200, abs=3)
+
+
+def test_watchdog_turns_the_motors_off_and_latches_until_enable():
+    host = Host(BoardConfig(watchdog=0.05))
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())
+    host.run(0.1, command=(3000,) * 6)
+    host.run(0.04)            # silent for 40 ms: still within the watchdog
+    assert host.board.state == p.BoardState.ENABLED
+    host.run(0.02)            # 60 ms: off
+    assert host.board.state == p.BoardState.DISABLED and not host.board.voltage.any()
+    assert host.last(p.Status).faults & p.FaultFlags.WATCHDOG
+    host.run(0.1, command=(3000,) * 6)
+    assert not host.board.voltage.any()   # commands do not re-enable it
+    host.send(p.Enable())
+    host.run(0.02, command=(3000,) * 6)
+    assert host.board.voltage.any()
+
+
+def test_estop_latches_until_reset_and_then_needs_enable():
+    host = Host()
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())
+    host.run(0.05, command=(2000,) * 6)
+    host.send(p.EStop())
+    host.send(p.Enable())
+    host.run(0.05, command=(2000,) * 6)
+    assert host.board.state == p.BoardState.ESTOP and not host.board.voltage.any()
+    assert host.last(p.Feedback).faults & p.FaultFlags.ESTOP
+    host.send(p.EStopReset())
+    host.run(0.02, command=(2000,) * 6)
+    assert host.board.state == p.BoardState.DISABLED and not host.board.voltage.any()
+    host.send(p.Enable())
+    host.run(0.02, command=(2000,) * 6)
+    assert host.board.state == p.BoardState.ENABLED
+
+
+def test_corrupt_frames_are_counted_and_reported_once():
+    host = Host()
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+    frame = bytearray(p.encode(p.Command((1000,) * 6), 99))
+    frame[5] ^= 0x10
+    host.board.receive(bytes(frame), host.now)
+    host.run(0.3)
+    statuses = [m for m in host.received if isinstance(m, p.Status)]
+    assert statuses[-1].rx_errors == 1
+    assert sum(1 for s in statuses if s.faults & p.FaultFlags.RX_ERROR) == 1
+
+
+def test_reboot_forgets_the_handshake_and_disables():
+    host = Host()
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())
+    host.run(0.05, command=(1000,) * 6)
+    host.board.reboot(host.now)
+    host.run(0.05, command=(1000,) * 6)
+    assert host.board.state == p.BoardState.DISABLED and not host.board.handshaken
