@@ -15,9 +15,9 @@ HOME = np.full(6, 0.56)
 class Host:
     """Frames to the board and what came back, on a simulated clock."""
 
-    def __init__(self, config: BoardConfig = BoardConfig()) -> None:
+    def __init__(self, config: BoardConfig | None = None) -> None:
         self.now = 0.0
-        self.board = Board(config, HOME, self.now)
+        self.board = Board(config or BoardConfig(), HOME, self.now)
         self.decoder = p.Decoder()
         self.seq = 0
         self.received: list = []

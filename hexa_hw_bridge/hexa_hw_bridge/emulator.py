@@ -15,7 +15,7 @@ import os
 import signal
 import time
 import tty
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -101,7 +101,7 @@ class EmulatorParams:
     seed: int = 0
     freeze_seconds: float = 2.0
     unplug_seconds: float = 1.0
-    board: BoardConfig = BoardConfig()
+    board: BoardConfig = field(default_factory=BoardConfig)
 
 
 class Emulator:
