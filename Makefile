@@ -17,6 +17,7 @@ $(STAMP): requirements.txt $(foreach p,$(PKGS),$(p)/setup.py $(p)/package.xml)
 	$(PY) -m pip install --quiet --upgrade "pip==26.3"
 	$(PY) -m pip install --quiet -r requirements.txt
 	$(PY) -m pip install --quiet --no-deps --config-settings editable_mode=compat $(foreach p,$(PKGS),-e $(p))
+	$(PY) tools/warm_caches.py
 	touch $(STAMP)
 
 # The graph tests measure timing; they run in a pytest process of their own, because the CLI tests leave

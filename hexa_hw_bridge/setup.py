@@ -1,3 +1,5 @@
+from glob import glob
+
 from setuptools import find_packages, setup
 
 package_name = "hexa_hw_bridge"
@@ -8,7 +10,8 @@ setup(
     packages=find_packages(exclude=["test"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
-        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name, ["package.xml", "PROTOCOL.md"]),
+        ("share/" + package_name + "/graphs", glob("graphs/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
@@ -16,5 +19,6 @@ setup(
     maintainer_email="hexa@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": ["hexa_board_emulator = hexa_hw_bridge.emulator:main"]},
+    entry_points={"console_scripts": ["hexa_board_emulator = hexa_hw_bridge.emulator:main",
+                                      "bridge_node = hexa_hw_bridge.bridge_node:main"]},
 )

@@ -43,6 +43,7 @@ class Board:
         motors = load_motors()
         self.resolution = motors.encoder_resolution
         self.motors = MotorBank(motors, config.physics_dt, np.asarray(theta0, dtype=float))
+        self.watchdog_trips: list[tuple[float, float]] = []   # (when the motors went off, the last host frame) [s]
         self._boot_state(now)
 
     def _boot_state(self, now: float) -> None:
@@ -134,6 +135,7 @@ class Board:
         if self.state == p.BoardState.ENABLED and now - self.last_host_frame > cfg.watchdog:
             self._off(p.BoardState.DISABLED)
             self.faults |= p.FaultFlags.WATCHDOG
+            self.watchdog_trips.append((now, self.last_host_frame))
         out = bytearray()
         if now >= self._next_feedback:
             out += self._send(p.Feedback(self._time_us(now), self.counts(), self.faults, self.command_seq & 0xFFFF))

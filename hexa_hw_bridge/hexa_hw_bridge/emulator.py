@@ -173,10 +173,16 @@ class Emulator:
                 pass
             del self._pending[:n]
 
-    def run(self) -> None:
+    def run(self, report=print) -> None:
+        """Serve until stopped; ``report(line)`` hears each watchdog trip (times on the monotonic clock)."""
+        reported = 0
         try:
             while not self._stop:
                 self.step(time.monotonic())
+                for off, last in self.board.watchdog_trips[reported:]:
+                    report(f"watchdog: motors off at {off:.4f} s, {1e3 * (off - last):.1f} ms after the last host "
+                           f"frame at {last:.4f} s")
+                reported = len(self.board.watchdog_trips)
                 time.sleep(LOOP_PERIOD)
         finally:
             if self.link is not None:
@@ -205,7 +211,7 @@ def main(argv: list[str] | None = None) -> None:
                       (signal.SIGINT, "stop"), (signal.SIGTERM, "stop")):
         signal.signal(sig, lambda *_, w=what: emulator.request(w))
     print(f"board emulator on {args.link} ({os.path.realpath(args.link)}), {args.baud} baud", flush=True)
-    emulator.run()
+    emulator.run(lambda line: print(line, flush=True))
 
 
 if __name__ == "__main__":

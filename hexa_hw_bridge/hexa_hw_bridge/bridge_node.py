@@ -1,0 +1,284 @@
+"""``hexa_bridge``: the real robot's stand-in for the plant node. It talks PROTOCOL.md to the Arminno board over a
+serial port (hexa_hw_bridge.link), publishes /joint_states from the board's Feedback and sends the six
+/motor_<i>/command voltages back: one Command frame as soon as the six PIDs have answered a joint state (or
+BATCH_WINDOW after the first of them), so the loop sees no more delay than the link's.
+
+Lifecycle (rclpy LifecycleNode): configure opens ``port`` and checks the handshake (a board with another protocol
+version or schema is refused, and the error says which); activate enables the motors; deactivate disables them;
+cleanup closes the port. With ``autostart`` it configures and activates itself, retrying with backoff until the
+port appears. A motor whose command is older than ``command_timeout`` gets 0 V (host side). The board's watchdog
+covers a dead bridge; when it trips on a live one (a stall), the bridge enables the board again and counts it.
+When the port fails the bridge reports it, reconnects with backoff and, if it was active, enables the board
+again. No Feedback for ``missed_frames`` periods: the board is reported silent. A missing reading is never
+published as a zero: /joint_states simply stops. /diagnostics carries the link quality (frames/s, CRC errors,
+sequence gaps, round-trip time), the board's state and fault flags.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import Trigger
+
+from hexa_description import load_motors
+from hexa_msgs_py import names, qos
+from hexa_msgs_py.convert import joints_to_msg
+from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
+from hexa_msgs_py.params import declare
+from hexa_msgs_py.spec import spec
+
+from . import protocol as p
+from .link import BoardLink, HandshakeError, LinkLost
+
+__all__ = ["BridgeParams", "BridgeNode", "main"]
+
+POLL_PERIOD = 0.001   # [s] serial polling
+BATCH_WINDOW = 0.002  # [s] after the first of the six commands, send without the missing ones
+KEEPALIVE = 0.01      # [s] without commands, a Command of what holds (stale motors 0 V) feeds the board's watchdog
+
+
+@dataclass(frozen=True)
+class BridgeParams:
+    port: str = spec("/dev/ttyUSB0", "serial device of the board (read at configure)")
+    baud: int = spec(115200, "UART speed (the board's jumper must agree)", choices=(115200, 1_000_000))
+    rate_hz: float = spec(200.0, "the board's Feedback rate [Hz] (for the silence check)", low=1.0, high=5000.0,
+                          read_only=True)
+    command_timeout: float = spec(0.1, "a motor command older than this [s] is replaced by 0 V", low=0.001,
+                                  high=10.0)
+    missed_frames: int = spec(3, "Feedback periods without a frame before the board is reported silent", low=1,
+                              high=1000)
+    handshake_timeout: float = spec(1.0, "wait for HelloAck [s]", low=0.05, high=30.0)
+    backoff_max: float = spec(5.0, "longest wait between reconnection attempts [s]", low=0.05, high=120.0)
+    autostart: bool = spec(True, "configure and activate at start, retrying until the port appears",
+                           read_only=True)
+
+
+class BridgeNode(LifecycleNode):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("hexa_bridge", **kwargs)
+        self.params = declare(self, BridgeParams, on_change=self._on_params).value
+        motors = load_motors()
+        self.resolution = motors.encoder_resolution
+        self.voltage_limit = motors.rated.voltage
+        self.link: BoardLink | None = None
+        self._commands = [(0.0, -math.inf)] * 6   # (voltage [V], receive time [s])
+        self._updated: set[int] = set()            # motors with a new command since the last Command frame
+        self._batch_started = 0.0
+        self._last_command_sent = -math.inf
+        self._dropped = 0
+        self._want_active = False     # activated: the board must be enabled, also after a reconnect
+        self._next_attempt = 0.0
+        self._backoff = 0.2
+        self._last_feedback: float | None = None
+        self._silent = False
+        self._status: p.Status | None = None
+        self._faults = 0
+        self._reconnects = 0
+        self._watchdog_trips = 0
+        self._message, self._level = "unconfigured", WARN
+        self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
+        self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
+        for i in range(1, 7):
+            self.create_subscription(Float64, names.motor_command(i), lambda m, k=i - 1: self._on_command(k, m),
+                                     qos.COMMAND_QOS)
+        self.create_service(Trigger, "~/estop", self._estop)
+        self.create_service(Trigger, "~/estop_reset", self._estop_reset)
+        self.create_timer(POLL_PERIOD, self._poll)
+        self.create_timer(1.0, self._publish_diagnostics)
+        if self.params.autostart:
+            self._want_active = True   # the poll timer configures and activates when the port answers
+
+    def _on_params(self, params: BridgeParams) -> None:
+        self.params = params
+
+    # --- lifecycle ----------------------------------------------------------------------------------------
+    def on_configure(self, state) -> TransitionCallbackReturn:
+        return TransitionCallbackReturn.SUCCESS if self._connect() else TransitionCallbackReturn.FAILURE
+
+    def on_activate(self, state) -> TransitionCallbackReturn:
+        self._want_active = True
+        return TransitionCallbackReturn.SUCCESS if self._send(p.Enable()) else TransitionCallbackReturn.FAILURE
+
+    def on_deactivate(self, state) -> TransitionCallbackReturn:
+        self._want_active = False
+        self._send(p.Disable())
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state) -> TransitionCallbackReturn:
+        self._disconnect("closed (cleanup)")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state) -> TransitionCallbackReturn:
+        self._send(p.Disable())
+        self._disconnect("shut down")
+        return TransitionCallbackReturn.SUCCESS
+
+    # --- the link -----------------------------------------------------------------------------------------
+    def _connect(self) -> bool:
+        link = BoardLink(self.params.port, self.params.baud)
+        try:
+            ack = link.open(self.params.handshake_timeout)
+        except HandshakeError as err:
+            self._message, self._level = str(err), ERROR
+            self.get_logger().error(str(err), throttle_duration_sec=5.0)
+            return False
+        except LinkLost as err:
+            self._message, self._level = str(err), ERROR
+            self.get_logger().warning(str(err), throttle_duration_sec=5.0)
+            return False
+        self.link = link
+        self._backoff = 0.2
+        self._last_feedback = now_seconds(self)
+        self._message, self._level = (f"connected to {self.params.port}: firmware {ack.firmware:#x}, board "
+                                      f"{ack.board:#x}"), OK
+        self.get_logger().info(self._message)
+        return True
+
+    def _disconnect(self, why: str) -> None:
+        if self.link is not None:
+            self.link.close()
+        self.link = None
+        self._message = why
+
+    def _send(self, message) -> bool:
+        if self.link is None:
+            return False
+        try:
+            self.link.send(message)
+            return True
+        except LinkLost as err:
+            self._lost(err)
+            return False
+
+    def _lost(self, err: Exception) -> None:
+        self._disconnect(f"port lost: {err}; reconnecting")
+        self._level = ERROR
+        self.get_logger().error(self._message)
+        self._next_attempt = now_seconds(self) + self._backoff
+
+    # --- the loop -----------------------------------------------------------------------------------------
+    def _on_command(self, index: int, msg: Float64) -> None:
+        if not math.isfinite(msg.data):
+            self._dropped += 1
+            return
+        now = now_seconds(self)
+        self._commands[index] = (float(msg.data), now)
+        if not self._updated:
+            self._batch_started = now
+        self._updated.add(index)
+        if len(self._updated) == 6:   # the six PIDs answered the same joint state: send at once (least delay)
+            self._send_command(now)
+
+    def _send_command(self, now: float) -> None:
+        """One Command frame with every motor's latest voltage, 0 V where it is older than command_timeout."""
+        self._updated.clear()
+        self._last_command_sent = now
+        if self.link is None or not self._want_active:
+            return
+        timeout = self.params.command_timeout
+        volts = [v if now - t <= timeout else 0.0 for v, t in self._commands]
+        self._send(p.Command(tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v))))
+                                   for v in volts)))
+
+    def _poll(self) -> None:
+        now = now_seconds(self)
+        if self.link is None:
+            if self._want_active and now >= self._next_attempt:
+                self._reconnect(now)
+            return
+        try:
+            messages = self.link.poll()
+        except LinkLost as err:
+            self._lost(err)
+            return
+        for message in messages:
+            if isinstance(message, p.Feedback):
+                self._on_faults(message.faults)
+                self._on_feedback(message, now)
+            elif isinstance(message, p.Status):
+                self._status = message
+                self._on_faults(message.faults)
+        period = 1.0 / self.params.rate_hz
+        if self._updated and now - self._batch_started > BATCH_WINDOW or now - self._last_command_sent > KEEPALIVE:
+            self._send_command(now)   # not all six answered, or none: send what holds (keeps the watchdog fed)
+        silent = self._last_feedback is not None and now - self._last_feedback > self.params.missed_frames * period
+        if silent and not self._silent:
+            self.get_logger().error(f"board silent: no Feedback for {1e3 * (now - self._last_feedback):.0f} ms "
+                                    f"(more than {self.params.missed_frames} frames)")
+        self._silent = silent
+
+    def _reconnect(self, now: float) -> None:
+        """Autostart's configure + activate, or, configured already, a new link after a lost one."""
+        if self._state() == "unconfigured":
+            ok = self.trigger_configure() == TransitionCallbackReturn.SUCCESS and \
+                self.trigger_activate() == TransitionCallbackReturn.SUCCESS
+        else:
+            ok = self._connect() and (self._state() != "active" or self._send(p.Enable()))
+            self._reconnects += ok
+        if not ok:
+            self._next_attempt = now + self._backoff
+            self._backoff = min(2.0 * self._backoff, self.params.backoff_max)
+
+    def _state(self) -> str:
+        """The lifecycle state's label (unconfigured, inactive, active, finalized)."""
+        return self._state_machine.current_state[1]
+
+    def _on_faults(self, faults: int) -> None:
+        if faults & p.FaultFlags.WATCHDOG and not self._faults & p.FaultFlags.WATCHDOG and self._want_active:
+            # the board switched the motors off because our frames stopped for its watchdog time (this process
+            # stalled, or the link dropped them): enable it again, and say so
+            self._watchdog_trips += 1
+            self.get_logger().warning("the board's watchdog tripped (no frame from the bridge in time): enabling "
+                                      "it again")
+            self._send(p.Enable())
+        self._faults = faults
+
+    def _on_feedback(self, fb: p.Feedback, now: float) -> None:
+        self._last_feedback = now
+        self._pub_js.publish(joints_to_msg(np.asarray(fb.counts, dtype=float) * self.resolution,
+                                           self.get_clock().now().to_msg()))
+        if not self._want_active:
+            self._send(p.Heartbeat(int(now * 1e6) & 0xFFFF_FFFF))
+
+    # --- services and diagnostics -------------------------------------------------------------------------
+    def _estop(self, _request, response):
+        response.success = self._send(p.EStop())
+        response.message = "e-stop sent: latched until ~/estop_reset" if response.success else "no link to the board"
+        return response
+
+    def _estop_reset(self, _request, response):
+        response.success = self._send(p.EStopReset()) and self._send(p.Enable())
+        response.message = "e-stop released, board enabled" if response.success else "no link to the board"
+        return response
+
+    def _publish_diagnostics(self) -> None:
+        values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self._reconnects,
+                  "watchdog_trips": self._watchdog_trips,
+                  "dropped_messages": self._dropped, "faults": f"{self._faults:#06x}"}
+        level, message = self._level, self._message
+        if self.link is not None:
+            q = self.link.quality()
+            values.update(frames_per_s=f"{q.frames_per_second:.0f}", crc_errors=q.crc_errors, frames_dropped=q.dropped,
+                          sequence_gaps=q.sequence_gaps, rtt_median_ms=f"{q.rtt_median * 1e3:.2f}",
+                          rtt_p99_ms=f"{q.rtt_p99 * 1e3:.2f}")
+            if self._status is not None:
+                values["board_state"] = ("disabled", "enabled", "estop")[min(self._status.state, 2)]
+            if self._silent:
+                level, message = ERROR, "board silent: no Feedback"
+            elif self._faults & (p.FaultFlags.WATCHDOG | p.FaultFlags.ESTOP | p.FaultFlags.OVER_CURRENT):
+                level, message = WARN, f"board faults {self._faults:#06x}"
+            else:
+                level, message = OK, "connected"
+        self._pub_diag.publish(diagnostic_array(self, level, message, values))
+
+
+def main(args: list[str] | None = None) -> None:
+    run(BridgeNode, args)
+
+
+COMPOSABLE = BridgeNode
