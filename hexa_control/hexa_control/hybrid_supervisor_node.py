@@ -108,6 +108,7 @@ class HybridSupervisorNode(Node):
             self.create_service(Trigger, service, handler)
         self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft)
         self._last_reference: tuple[np.ndarray, float] | None = None   # x_r and when it was published [s]
+        self._holding = False   # the last step was refused: _hold republishes the last x_r
         self._impedance_published = -np.inf
         self.create_timer(HOLD_PERIOD, self._hold)
         self.create_timer(1.0, self._publish_diagnostics)
@@ -184,7 +185,8 @@ class HybridSupervisorNode(Node):
         force_axes = bool(self.core.admittance.selection.any())
         if now - received > timeout or (force_axes and self._wrench is not None and now - self._wrench[2] > timeout):
             self._status, self._level = f"x_c or the F/T reading is older than {timeout} s: holding", ERROR
-            return   # _hold republishes the last reference
+            self._holding = True   # _hold republishes the last reference
+            return
         if self._wrench is None:
             wrench = np.zeros(6)   # used only when no axis is force-controlled (no force enters then)
             if force_axes:
@@ -196,6 +198,7 @@ class HybridSupervisorNode(Node):
             x_r = self.core.step(self._desired, x_c, wrench, dt)
         except ValueError as err:
             self._status, self._level = f"refused: {err}", ERROR
+            self._holding = True
             return
         st = self.core.state
         if st.safety == "collision":
@@ -209,6 +212,7 @@ class HybridSupervisorNode(Node):
         stamp_msg = seconds_to_stamp(stamp)
         self._pub_ref.publish(pose_to_msg(x_r, stamp_msg))
         self._last_reference = (x_r, now)
+        self._holding = False
         if force_axes:
             self._pub_fe.publish(wrench_to_msg(st.force_error, stamp_msg, "task"))
             if now - self._impedance_published >= IMPEDANCE_PERIOD:
@@ -216,10 +220,11 @@ class HybridSupervisorNode(Node):
                 self._publish_impedance()
 
     def _hold(self) -> None:
-        """Hold: while no step publishes (stale inputs, a refused step), republish the last x_r so the robot stays
-        where it is (the PIDs stop commanding a stale reference, and the arms would sink unpowered).
+        """Hold: while steps are refused (stale inputs, a refused reference), republish the last x_r so the robot
+        stays where it is (the PIDs stop commanding a stale reference, and the arms would sink unpowered). A late
+        x_d alone is no reason: the PIDs extrapolate the last reference with its rate meanwhile.
         """
-        if self._last_reference is None:
+        if self._last_reference is None or not self._holding:
             return
         x_r, published = self._last_reference
         now = now_seconds(self)
