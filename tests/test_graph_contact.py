@@ -79,6 +79,11 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
         z_before = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
         assert set_parameter(probe, SUPERVISOR, "collision_force", 1.0).successful
         assert wait_until(lambda: any("collision" in d["message"] for d in supervisor_diagnostics(probe)), 5.0)
+        # the reference retracts at the speed limit (50 mm/s): wait until it has stopped moving
+        def settled() -> bool:
+            z = poses(probe.take(names.POSE_REFERENCE))[1][-20:, 2]
+            return len(z) == 20 and np.ptp(z) < 1e-4
+        assert wait_until(settled, 5.0) is not None
         z_after = poses(probe.take(names.POSE_REFERENCE))[1][-1, 2]
         assert z_after - z_before == pytest.approx(0.01, abs=0.003)   # retract_distance up the contact normal
         assert set_parameter(probe, SUPERVISOR, "collision_force", setup.safety.collision_force).successful
