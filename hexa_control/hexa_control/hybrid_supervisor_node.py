@@ -72,8 +72,9 @@ class HybridSupervisorNode(Node):
         ilc = declare(self, IlcParams, on_change=lambda p: self.core.set_learning_params(p)).value
         safety = declare(self, SafetyParams, on_change=lambda p: self.core.set_safety_params(p)).value
         sup = declare(self, SupervisorParams, on_change=self._on_supervisor).value
-        self.core = HybridSupervisor(imp, safety, ilc, lambda pose: kin.inverse(pose, valid_mask=True)[1], sup)
-        self.core.params = SupervisorParams(learning=False, velocity_cutoff_hz=sup.velocity_cutoff_hz)
+        # the core learns only inside a trial (~/start_learning .. ~/stop_learning)
+        self.core = HybridSupervisor(imp, safety, ilc, lambda pose: kin.inverse(pose, valid_mask=True)[1],
+                                     SupervisorParams(learning=False, velocity_cutoff_hz=sup.velocity_cutoff_hz))
         self._learning_wanted = sup.learning
         self._impedance = imp
         self._desired: np.ndarray | None = None
