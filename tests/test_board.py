@@ -111,3 +111,23 @@ def test_reboot_forgets_the_handshake_and_disables():
     host.board.reboot(host.now)
     host.run(0.05, command=(1000,) * 6)
     assert host.board.state == p.BoardState.DISABLED and not host.board.handshaken
+
+
+def test_encoders_are_latched_on_the_control_grid_whatever_the_calls():
+    """Called at irregular times (the emulator's scheduling), the board still latches every 5 ms of its own clock,
+    with the motor model's angles at those instants: the same as a board ticked exactly on the grid.
+    """
+    rng = np.random.default_rng(3)
+    irregular, regular = Host(BoardConfig(watchdog=5.0)), Host(BoardConfig(watchdog=5.0))   # no trip in 0.5 s
+    for h in (irregular, regular):
+        h.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable(), p.Command((4000,) * 6))
+    while irregular.now < 0.5:
+        irregular.now += float(rng.uniform(0.0001, 0.009))   # late by up to almost two periods
+        irregular._take(irregular.board.tick(irregular.now))
+    regular.run(0.5 + 0.01, every=0.005)
+    feedback = {h: [m for m in h.received if isinstance(m, p.Feedback)] for h in (irregular, regular)}
+    times = np.array([m.time_us for m in feedback[irregular]])
+    assert set(np.diff(times)) == {5000}
+    by_time = {m.time_us: m.counts for m in feedback[regular]}
+    assert all(by_time[m.time_us] == m.counts for m in feedback[irregular])
+    assert feedback[irregular][-1].counts != feedback[irregular][0].counts   # the motors moved

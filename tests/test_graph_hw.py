@@ -1,6 +1,5 @@
 """The hw graph (hexa launch hw) on the board emulator's pseudo-terminal, over real DDS and a real tty (issue:
-serial bridge): the faults. (The closed-loop helix against the motor-model plant is not yet within its 2x: see
-README "Serial bridge".)
+serial bridge): the closed-loop helix against the motor-model plant, with and without bit errors, and the faults.
 """
 from __future__ import annotations
 
@@ -13,13 +12,17 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from graph_tools import start, wait_until
+from graph_tools import poses, sim_graph, start, tracking_error, wait_until
 from sensor_msgs.msg import JointState
 
+from hexa_control.tuning import simc
+from hexa_description import load_motors
+from hexa_hw_bridge import protocol as p
 from hexa_msgs_py import names
 from hexa_msgs_py.graph import load_graph, override
 from hexa_msgs_py.probe import Probe, call_trigger
@@ -28,6 +31,23 @@ pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
 SIM_PARAMS = yaml.safe_load(load_graph("sim").params_file.read_text())
 GAINS = {f"motor_{i}_pid": SIM_PARAMS[f"motor_{i}_pid"]["ros__parameters"] for i in range(1, 7)}
+
+PERIOD = 0.005   # the board's control period at 200 Hz [s]
+LINK_DELAY_SAMPLES = 3   # one period of sampling plus the link's round trip at 115200 baud (2-3 ms median, p99
+                         # 10-25 ms here): 15 ms
+
+
+def link_gains(tau_c: float = 0.02) -> dict:
+    """The PIDs for the emulator's motors (Table 1's, hexa_description) tuned by SIMC for the link's delay: what
+    ``hexa tune --rule simc --tau-c 0.02 --delay-samples 3 --ros-params`` writes. The sim graph's gains (SIMC for
+    one period of delay) have a 24 deg phase margin at 10 ms and none at 20 ms (hexa_control.tuning.loop_margins):
+    on the link they rang into 100 mm limit cycles after this VM's stalls.
+    """
+    out = {}
+    for i, motor in enumerate(load_motors().motors, start=1):
+        g = simc(motor.model, PERIOD, tau_c, LINK_DELAY_SAMPLES).gains
+        out[f"motor_{i}_pid"] = {"kp": g.kp, "ki": g.ki, "kd": g.kd, "kff": motor.model.a / motor.model.c}
+    return out
 
 
 class EmulatorProcess:
@@ -66,9 +86,9 @@ def probe():
     obs.close()
 
 
-def hw_graph(directory: Path, link: Path, **parameters):
+def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), **parameters):
     directory.mkdir(parents=True, exist_ok=True)
-    return override(load_graph("hw", {"port": str(link)}), directory, {**GAINS, **parameters})
+    return override(load_graph("hw", {"port": str(link)}), directory, {**GAINS, **parameters}, drop)
 
 
 @pytest.fixture
@@ -101,6 +121,48 @@ def bridge_values(probe: Probe) -> list[dict]:
             for _, d in probe.take(names.DIAGNOSTICS) for s in d.status if s.name == "/hexa_bridge"]
 
 
+HELIX = {"turns": 1.25, "rise": 0.006, "start_delay": 2.5, "period": 8.0}   # 10 s of motion
+
+
+def helix_rms(launcher, probe: Probe) -> float:
+    """RMS plate error [m] (FK of the encoders against x_d) over seconds 1 to 9 of the helix's motion."""
+    try:
+        assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
+        time.sleep(HELIX["start_delay"] + 10.0)
+        desired = probe.take(names.POSE_DESIRED)
+        t0 = poses(desired)[0][0] + HELIX["start_delay"]
+        err = tracking_error(probe.take(names.PLATE_POSE), desired, t0 + 1.0, t0 + 9.0)
+    finally:
+        codes = launcher.stop()
+    assert all(code == 0 for code in codes.values()), codes
+    assert len(err) > 0.6 * 8.0 / PERIOD, len(err)
+    return float(np.sqrt(np.mean(err ** 2)))
+
+
+def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, probe, emulators):
+    """The same control graph and gains at the same 200 Hz: on the motor-model plant, then through the bridge and
+    the emulator's tty at 115200 baud, then again with a bit error rate of 1e-4 both ways. Each RMS within 2x.
+    """
+    gains = link_gains()
+    trajectory = {"hexa_trajectory": HELIX}
+    (tmp_path / "mm").mkdir()
+    reference = helix_rms(start(sim_graph(tmp_path / "mm", **trajectory, **gains)), probe)
+    rms = {}
+    for case, args in (("clean", ()), ("bit errors", ("--bit-error-rate", "1e-4", "--seed", "7"))):
+        probe.clear()
+        emulator = emulators(tmp_path / case.replace(" ", "_"), *args)
+        rms[case] = helix_rms(start(hw_graph(tmp_path / f"hw_{case[0]}", emulator.link, **trajectory, **gains)),
+                              probe)
+        values = bridge_values(probe)
+        assert values and values[-1]["message"] != "board silent: no Feedback", values[-1:]
+        if args:   # the errors were there, and were caught
+            assert int(values[-1]["crc_errors"]) + int(values[-1]["frames_dropped"]) > 0, values[-1]
+    print(f"helix RMS: motor model {reference * 1e3:.3f} mm, emulator {rms['clean'] * 1e3:.3f} mm, with bit errors "
+          f"{rms['bit errors'] * 1e3:.3f} mm; bridge: {values[-1]}")
+    assert rms["clean"] <= 2.0 * reference, (reference, rms)
+    assert rms["bit errors"] <= 2.0 * reference, (reference, rms)
+
+
 def test_faults_on_the_emulator(tmp_path, probe, emulators):
     """E-stop latches until reset; a frozen board is reported within 3 frames; unplugged and replugged, the bridge
     reconnects and the joint states resume; a killed bridge: the board's watchdog switches the motors off.
@@ -131,6 +193,13 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=15), "the bridge did not reconnect"
         assert wait_until(lambda: int(bridge_values(probe)[-1].get("reconnects", 0)) >= 1 if bridge_values(probe)
                           else False, 5.0)
+        # reboot: the bridge sees the board time go back, handshakes again and enables the board
+        emulator.signal(signal.SIGUSR2)
+        assert wait_until(lambda: any("board rebooted" in line for line in launcher.lines), 5.0)
+        assert wait_until(lambda: (v := bridge_values(probe)) and int(v[-1].get("reboots", 0)) == 1
+                          and v[-1].get("board_state") == "enabled", 5.0), bridge_values(probe)[-1:]
+        probe.clear()
+        assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # kill the bridge: the board's watchdog
         bridge_pid = launcher.processes["hexa_bridge"].pid
         n_trips = len([line for _, line in emulator.lines if line.startswith("watchdog")])
@@ -143,3 +212,23 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
     delay_ms = float(trip.split(", ")[1].split(" ms")[0])
     assert delay_ms <= 50.0 + 5.0, trip   # the 50 ms watchdog plus the emulator's loop
     print(f"frozen board reported after {gap_ms:.1f} ms; killed bridge: {trip}")
+
+
+def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emulators):
+    """A board reporting another schema hash: the bridge refuses it at configure, says which schemas differ (log
+    and /diagnostics at ERROR), keeps retrying with backoff, and publishes no joint state.
+    """
+    emulator = emulators(tmp_path / "tty", "--schema", "0xdeadbeef")
+    others = tuple(n.name for n in load_graph("hw").nodes if n.name != "hexa_bridge")
+    launcher = start(hw_graph(tmp_path / "hw", emulator.link, drop=others))
+    try:
+        assert wait_until(lambda: bridge_values(probe) and bridge_values(probe)[-1]["level"] == b"\x02", 20.0)
+        time.sleep(2.0)   # a few more attempts
+        refusals = [line for line in launcher.lines if "refusing it" in line]
+    finally:
+        codes = launcher.stop()
+    assert all(code == 0 for code in codes.values()), codes
+    message = bridge_values(probe)[-1]["message"]
+    assert "0xdeadbeef" in message and f"{p.SCHEMA_HASH:#010x}" in message, message
+    assert refusals, launcher.lines[-10:]
+    assert probe.take(names.JOINT_STATES) == []

@@ -58,7 +58,7 @@ class Board:
         self.rx_frames = 0
         self.rx_errors_seen = 0
         self._seq = 0
-        self._next_feedback = now
+        self._latch = 0   # index of the next encoder latch on the control period's grid
         self._next_status = now
         self._reported = (self.state, self.faults)
         self.decoder = p.Decoder()
@@ -123,23 +123,38 @@ class Board:
         return frame
 
     def _time_us(self, now: float) -> int:
-        return int((now - self.boot) * 1e6) & 0xFFFF_FFFF
+        return int(round((now - self.boot) * 1e6)) & 0xFFFF_FFFF
 
-    def tick(self, now: float) -> bytes:
-        """Advance the motors and the firmware to ``now`` [s]; returns the frames due (Feedback, Status)."""
-        cfg = self.config
-        steps = int(math.floor((now - self.sim_time) / cfg.physics_dt))
+    def _advance(self, t: float) -> None:
+        """The motors to time ``t`` [s] (whole physics steps)."""
+        steps = int(math.floor((t - self.sim_time) / self.config.physics_dt + 1e-6))
         if steps > 0:
             self.motors.step(self.voltage, steps)
-            self.sim_time += steps * cfg.physics_dt
+            self.sim_time += steps * self.config.physics_dt
+
+    def tick(self, now: float) -> bytes:
+        """Advance the motors and the firmware to ``now`` [s]; returns the frames due (Feedback, Status).
+
+        The encoders are latched on the control period's grid (boot + k / control_rate_hz), as a hardware timer
+        would: a late call computes the latches it missed from the motor model, so the emulator's own scheduling
+        does not show in the board times. A call later than two periods (the emulator stalled) skips to the
+        latest latch.
+        """
+        cfg = self.config
+        period = 1.0 / cfg.control_rate_hz
         if self.state == p.BoardState.ENABLED and now - self.last_host_frame > cfg.watchdog:
             self._off(p.BoardState.DISABLED)
             self.faults |= p.FaultFlags.WATCHDOG
             self.watchdog_trips.append((now, self.last_host_frame))
+        due = self.boot + self._latch * period
+        if now - due > 2 * period:
+            self._latch += int((now - due) / period)
         out = bytearray()
-        if now >= self._next_feedback:
-            out += self._send(p.Feedback(self._time_us(now), self.counts(), self.faults, self.command_seq & 0xFFFF))
-            self._next_feedback = max(self._next_feedback + 1.0 / cfg.control_rate_hz, now - 0.5 / cfg.control_rate_hz)
+        while (due := self.boot + self._latch * period) <= now:
+            self._advance(due)
+            out += self._send(p.Feedback(self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF))
+            self._latch += 1
+        self._advance(now)
         changed = (self.state, self.faults) != self._reported
         if now >= self._next_status or changed:
             out += self._send(p.Status(self.state, self.faults, self.rx_frames & 0xFFFF,

@@ -12,10 +12,17 @@ When the port fails the bridge reports it, reconnects with backoff and, if it wa
 again. No Feedback for ``missed_frames`` periods: the board is reported silent. A missing reading is never
 published as a zero: /joint_states simply stops. /diagnostics carries the link quality (frames/s, CRC errors,
 sequence gaps, round-trip time), the board's state and fault flags.
+
+Threads: the serial port is served by a thread of its own that sleeps in select() until bytes arrive or a deadline
+(batch window, keepalive, silence) is due, so a Feedback is published as soon as it is read and the executor
+carries only the command subscriptions, the services and the reconnection timer. (A 1 ms polling timer on the
+executor cost this process a third of a core and missed the board's watchdog on a loaded machine.) One lock
+guards the command state both threads touch.
 """
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,17 +34,19 @@ from std_srvs.srv import Trigger
 
 from hexa_description import load_motors
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import joints_to_msg
+from hexa_msgs_py.convert import joints_to_msg, seconds_to_stamp
 from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
 
 from . import protocol as p
+from .board_clock import BoardClock
 from .link import BoardLink, HandshakeError, LinkLost
 
 __all__ = ["BridgeParams", "BridgeNode", "main"]
 
-POLL_PERIOD = 0.001   # [s] serial polling
+SUPERVISE_PERIOD = 0.02   # [s] reconnection attempts (on the executor: lifecycle transitions run there)
+IDLE_WAIT = 0.01          # [s] the I/O thread's sleep while there is no link
 BATCH_WINDOW = 0.002  # [s] after the first of the six commands, send without the missing ones
 KEEPALIVE = 0.01      # [s] without commands, a Command of what holds (stale motors 0 V) feeds the board's watchdog
 
@@ -80,6 +89,8 @@ class BridgeNode(LifecycleNode):
         self._faults = 0
         self._reconnects = 0
         self._watchdog_trips = 0
+        self._reboots = 0
+        self._board_clock = BoardClock()
         self._message, self._level = "unconfigured", WARN
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
@@ -88,10 +99,19 @@ class BridgeNode(LifecycleNode):
                                      qos.COMMAND_QOS)
         self.create_service(Trigger, "~/estop", self._estop)
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)
-        self.create_timer(POLL_PERIOD, self._poll)
+        self._lock = threading.Lock()
+        self._closing = threading.Event()
+        self.create_timer(SUPERVISE_PERIOD, self._supervise)
         self.create_timer(1.0, self._publish_diagnostics)
         if self.params.autostart:
-            self._want_active = True   # the poll timer configures and activates when the port answers
+            self._want_active = True   # the supervise timer configures and activates when the port answers
+        self._io = threading.Thread(target=self._serve, name="hexa_bridge_io", daemon=True)
+        self._io.start()
+
+    def destroy_node(self) -> None:
+        self._closing.set()
+        self._io.join(timeout=1.0)
+        super().destroy_node()
 
     def _on_params(self, params: BridgeParams) -> None:
         self.params = params
@@ -131,9 +151,10 @@ class BridgeNode(LifecycleNode):
             self._message, self._level = str(err), ERROR
             self.get_logger().warning(str(err), throttle_duration_sec=5.0)
             return False
-        self.link = link
         self._backoff = 0.2
         self._last_feedback = now_seconds(self)
+        self._board_clock = BoardClock(transmission=p.frame_size(p.Feedback) * 10.0 / self.params.baud)
+        self.link = link   # the I/O thread serves it from now on
         self._message, self._level = (f"connected to {self.params.port}: firmware {ack.firmware:#x}, board "
                                       f"{ack.board:#x}"), OK
         self.get_logger().info(self._message)
@@ -156,6 +177,8 @@ class BridgeNode(LifecycleNode):
             return False
 
     def _lost(self, err: Exception) -> None:
+        if self.link is None:
+            return   # closed here on purpose (cleanup, shutdown) while the I/O thread used it
         self._disconnect(f"port lost: {err}; reconnecting")
         self._level = ERROR
         self.get_logger().error(self._message)
@@ -166,13 +189,14 @@ class BridgeNode(LifecycleNode):
         if not math.isfinite(msg.data):
             self._dropped += 1
             return
-        now = now_seconds(self)
-        self._commands[index] = (float(msg.data), now)
-        if not self._updated:
-            self._batch_started = now
-        self._updated.add(index)
-        if len(self._updated) == 6:   # the six PIDs answered the same joint state: send at once (least delay)
-            self._send_command(now)
+        with self._lock:
+            now = now_seconds(self)
+            self._commands[index] = (float(msg.data), now)
+            if not self._updated:
+                self._batch_started = now
+            self._updated.add(index)
+            if len(self._updated) == 6:   # the six PIDs answered the same joint state: send at once (least delay)
+                self._send_command(now)
 
     def _send_command(self, now: float) -> None:
         """One Command frame with every motor's latest voltage, 0 V where it is older than command_timeout."""
@@ -185,17 +209,39 @@ class BridgeNode(LifecycleNode):
         self._send(p.Command(tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v))))
                                    for v in volts)))
 
-    def _poll(self) -> None:
+    def _supervise(self) -> None:
+        """Without a link: configure and activate (autostart), or reconnect after a loss, with backoff."""
         now = now_seconds(self)
-        if self.link is None:
-            if self._want_active and now >= self._next_attempt:
-                self._reconnect(now)
-            return
-        try:
-            messages = self.link.poll()
-        except LinkLost as err:
-            self._lost(err)
-            return
+        if self.link is None and self._want_active and now >= self._next_attempt:
+            self._reconnect(now)
+
+    def _serve(self) -> None:
+        """The I/O thread: wait for bytes or the next deadline, then handle what came and what is due."""
+        while not self._closing.is_set():
+            link = self.link
+            if link is None:
+                self._closing.wait(IDLE_WAIT)
+                continue
+            try:
+                messages = link.poll(timeout=self._next_deadline() - now_seconds(self))
+            except LinkLost as err:
+                with self._lock:
+                    if self.link is link:
+                        self._lost(err)
+                continue
+            with self._lock:
+                self._handle(messages, now_seconds(self))
+
+    def _next_deadline(self) -> float:
+        """The earliest of: the batch window's end, the keepalive, the silence report [s, node clock]."""
+        deadlines = [self._last_command_sent + KEEPALIVE]
+        if self._updated:
+            deadlines.append(self._batch_started + BATCH_WINDOW)
+        if self._last_feedback is not None and not self._silent:
+            deadlines.append(self._last_feedback + self.params.missed_frames / self.params.rate_hz)
+        return min(deadlines)
+
+    def _handle(self, messages: list, now: float) -> None:
         for message in messages:
             if isinstance(message, p.Feedback):
                 self._on_faults(message.faults)
@@ -203,10 +249,12 @@ class BridgeNode(LifecycleNode):
             elif isinstance(message, p.Status):
                 self._status = message
                 self._on_faults(message.faults)
-        period = 1.0 / self.params.rate_hz
-        if self._updated and now - self._batch_started > BATCH_WINDOW or now - self._last_command_sent > KEEPALIVE:
+            elif isinstance(message, p.HelloAck):
+                self._on_hello_ack(message)
+        if self._updated and now - self._batch_started >= BATCH_WINDOW or now - self._last_command_sent >= KEEPALIVE:
             self._send_command(now)   # not all six answered, or none: send what holds (keeps the watchdog fed)
-        silent = self._last_feedback is not None and now - self._last_feedback > self.params.missed_frames * period
+        silent = self._last_feedback is not None and \
+            now - self._last_feedback > self.params.missed_frames / self.params.rate_hz
         if silent and not self._silent:
             self.get_logger().error(f"board silent: no Feedback for {1e3 * (now - self._last_feedback):.0f} ms "
                                     f"(more than {self.params.missed_frames} frames)")
@@ -239,11 +287,30 @@ class BridgeNode(LifecycleNode):
         self._faults = faults
 
     def _on_feedback(self, fb: p.Feedback, now: float) -> None:
+        """Publish the encoder angles, stamped with the board's latch time on this node's clock."""
         self._last_feedback = now
+        stamp, rebooted = self._board_clock.observe(fb.time_us, now)
+        if rebooted:
+            self._reboots += 1
+            self.get_logger().warning("the board rebooted (its clock went back): handshaking again")
+            self._send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
         self._pub_js.publish(joints_to_msg(np.asarray(fb.counts, dtype=float) * self.resolution,
-                                           self.get_clock().now().to_msg()))
+                                           seconds_to_stamp(stamp)))
         if not self._want_active:
             self._send(p.Heartbeat(int(now * 1e6) & 0xFFFF_FFFF))
+
+    def _on_hello_ack(self, ack: p.HelloAck) -> None:
+        """The answer to the Hello after a reboot: check it as at configure, and enable the board if active."""
+        try:
+            self.link.accept(ack)
+        except HandshakeError as err:
+            self._disconnect(str(err))
+            self._level = ERROR
+            self.get_logger().error(self._message)
+            self._next_attempt = now_seconds(self) + self._backoff
+            return
+        if self._state() == "active":
+            self._send(p.Enable())
 
     # --- services and diagnostics -------------------------------------------------------------------------
     def _estop(self, _request, response):
@@ -259,6 +326,7 @@ class BridgeNode(LifecycleNode):
     def _publish_diagnostics(self) -> None:
         values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self._reconnects,
                   "watchdog_trips": self._watchdog_trips,
+                  "reboots": self._reboots,
                   "dropped_messages": self._dropped, "faults": f"{self._faults:#06x}"}
         level, message = self._level, self._message
         if self.link is not None:

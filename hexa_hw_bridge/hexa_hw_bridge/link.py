@@ -1,8 +1,11 @@
 """The host's end of the serial link (PROTOCOL.md), with pyserial and no rclpy: open and handshake, send frames,
-poll what arrived, and measure the link (frames/s, CRC errors, sequence gaps, round-trip time).
+poll what arrived (waiting for it with select), and measure the link (frames/s, CRC errors, sequence gaps,
+round-trip time). One thread may poll while others send: sends are serialised by a lock.
 """
 from __future__ import annotations
 
+import select
+import threading
 import time
 from collections import deque
 from dataclasses import dataclass
@@ -46,6 +49,7 @@ class BoardLink:
         self._rtt: deque[float] = deque(maxlen=1000)
         self._arrivals: deque[float] = deque(maxlen=5000)
         self._last_echo: int | None = None
+        self._lock = threading.Lock()   # frames written whole, one at a time; seq and the send times
 
     def open(self, timeout: float = 1.0) -> p.HelloAck:
         try:
@@ -62,71 +66,86 @@ class BoardLink:
                 next_hello = time.monotonic() + 0.1
             for message in self.poll():
                 if isinstance(message, p.HelloAck):
-                    if (message.version, message.schema) != (p.PROTOCOL_VERSION, p.SCHEMA_HASH):
+                    try:
+                        return self.accept(message)
+                    except HandshakeError:
                         self.close()
-                        raise HandshakeError(
-                            f"{self.port_name}: the board speaks protocol {message.version} schema "
-                            f"{message.schema:#010x}, this bridge {p.PROTOCOL_VERSION} schema {p.SCHEMA_HASH:#010x}: "
-                            "refusing it (update the firmware or the bridge)")
-                    self.board = message
-                    return message
+                        raise
             time.sleep(0.005)
         self.close()
         raise HandshakeError(f"{self.port_name}: no HelloAck within {timeout} s (is a Hexa board there?)")
 
+    def accept(self, ack: p.HelloAck) -> p.HelloAck:
+        """Take the board's HelloAck, or raise HandshakeError if it speaks another protocol version or schema."""
+        if (ack.version, ack.schema) != (p.PROTOCOL_VERSION, p.SCHEMA_HASH):
+            raise HandshakeError(
+                f"{self.port_name}: the board speaks protocol {ack.version} schema {ack.schema:#010x}, this bridge "
+                f"{p.PROTOCOL_VERSION} schema {p.SCHEMA_HASH:#010x}: refusing it (update the firmware or the bridge)")
+        self.board = ack
+        return ack
+
     def close(self) -> None:
-        if self.port is not None:
-            try:
-                self.port.close()
-            except (serial.SerialException, OSError):
-                pass
-        self.port = None
+        with self._lock:
+            if self.port is not None:
+                try:
+                    self.port.close()
+                except (serial.SerialException, OSError):
+                    pass
+            self.port = None
 
     def send(self, message) -> int:
         """Send a message; returns its seq. LinkLost when the port failed."""
-        if self.port is None:
-            raise LinkLost(f"{self.port_name} is not open")
-        seq = self._seq
-        self._seq = (self._seq + 1) & 0xFFFF
-        try:
-            self.port.write(p.encode(message, seq))
-        except serial.SerialTimeoutException:
-            pass   # the UART is saturated: this frame is lost, like any other lost frame
-        except (serial.SerialException, OSError) as err:
-            self.close()
-            raise LinkLost(f"{self.port_name}: write failed: {err}") from err
-        if isinstance(message, p.Command):
-            self._sent[seq] = time.monotonic()
-            if len(self._sent) > 2000:
-                for old in sorted(self._sent)[:1000]:
-                    del self._sent[old]
-        return seq
+        with self._lock:
+            if self.port is None:
+                raise LinkLost(f"{self.port_name} is not open")
+            seq = self._seq
+            self._seq = (self._seq + 1) & 0xFFFF
+            try:
+                self.port.write(p.encode(message, seq))
+            except serial.SerialTimeoutException:
+                pass   # the UART is saturated: this frame is lost, like any other lost frame
+            except (serial.SerialException, OSError) as err:
+                self.port.close()
+                self.port = None
+                raise LinkLost(f"{self.port_name}: write failed: {err}") from err
+            if isinstance(message, p.Command):
+                self._sent[seq] = time.monotonic()
+                if len(self._sent) > 2000:
+                    for old in sorted(self._sent)[:1000]:
+                        del self._sent[old]
+            return seq
 
-    def poll(self) -> list:
-        """The messages that arrived since the last poll (decoded, counted). LinkLost when the port failed."""
-        if self.port is None:
+    def poll(self, timeout: float = 0.0) -> list:
+        """The messages that arrived since the last poll (decoded, counted), waiting up to ``timeout`` [s] for the
+        first bytes. LinkLost when the port failed.
+        """
+        port = self.port
+        if port is None:
             raise LinkLost(f"{self.port_name} is not open")
         try:
-            data = self.port.read(self.port.in_waiting or 1)
-        except (serial.SerialException, OSError, TypeError) as err:
+            if timeout > 0.0:
+                select.select([port.fileno()], [], [], timeout)
+            data = port.read(port.in_waiting or 1)
+        except (serial.SerialException, OSError, TypeError, ValueError) as err:
             self.close()
             raise LinkLost(f"{self.port_name}: read failed: {err}") from err
         now = time.monotonic()
-        out = []
-        for _, message in self.decoder.feed(data):
-            self._arrivals.append(now)
-            if isinstance(message, p.Feedback) and message.command_seq != self._last_echo:
-                self._last_echo = message.command_seq
-                sent = self._sent.pop(message.command_seq, None)
-                if sent is not None:
-                    self._rtt.append(now - sent)
-            out.append(message)
+        out = [message for _, message in self.decoder.feed(data)]
+        with self._lock:
+            for message in out:
+                self._arrivals.append(now)
+                if isinstance(message, p.Feedback) and message.command_seq != self._last_echo:
+                    self._last_echo = message.command_seq
+                    sent = self._sent.pop(message.command_seq, None)
+                    if sent is not None:
+                        self._rtt.append(now - sent)
         return out
 
     def quality(self) -> LinkQuality:
         now = time.monotonic()
-        recent = sum(1 for t in self._arrivals if t > now - 1.0)
-        rtt = np.array(self._rtt) if self._rtt else np.array([np.nan])
+        with self._lock:
+            recent = sum(1 for t in self._arrivals if t > now - 1.0)
+            rtt = np.array(self._rtt) if self._rtt else np.array([np.nan])
         s = self.decoder.stats
         return LinkQuality(frames_per_second=float(recent), crc_errors=s.crc_errors, dropped=s.dropped,
                            sequence_gaps=s.sequence_gaps, rtt_median=float(np.median(rtt)),
