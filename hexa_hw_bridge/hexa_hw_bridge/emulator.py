@@ -2,19 +2,22 @@
 a pseudo-terminal pair, so the bridge talks to it through a real tty with pyserial. ``--link`` is a symlink to
 the slave device (what the bridge opens, as it would /dev/ttyUSB0).
 
-The emulator moves bytes at the UART's speed (baud / 10 bytes a second each way) and injects faults: bit errors
-at ``--bit-error-rate`` and dropped bytes at ``--drop-rate`` on both directions (seeded), and on signals a frozen
-board (SIGUSR1: no reads, no ticks, no writes for ``--freeze-seconds``), a reboot (SIGUSR2) and an unplug (SIGHUP:
-the pty closes and the link disappears for ``--unplug-seconds``, then a new pty appears at the same link).
+The emulator moves bytes at the UART's speed (baud / 10 bytes a second each way, each byte delivered when its
+last bit would be: class Uart) and injects faults: bit errors at ``--bit-error-rate`` and dropped bytes at
+``--drop-rate`` on both directions (seeded), and on signals a frozen board (SIGUSR1: no reads, no ticks, no
+writes for ``--freeze-seconds``), a reboot (SIGUSR2) and an unplug (SIGHUP: the pty closes and the link
+disappears for ``--unplug-seconds``, then a new pty appears at the same link).
 SIGINT or SIGTERM ends it.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import time
 import tty
+from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,7 +29,7 @@ from hexa_kinematics import HexaKinematics
 from . import protocol as p
 from .board import Board, BoardConfig
 
-__all__ = ["LinkFaults", "Throttle", "PtyLink", "Emulator", "main"]
+__all__ = ["LinkFaults", "Uart", "PtyLink", "Emulator", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
 
@@ -57,20 +60,49 @@ class LinkFaults:
         return arr.tobytes()
 
 
-class Throttle:
-    """A byte budget refilled at ``baud / 10`` bytes per second (8N1), capped at 64 bytes of burst."""
+class Uart:
+    """One direction of an 8N1 UART at ``baud``: bytes go out one after another, baud / 10 of them a second, and a
+    byte is at the far end once its last bit is, so a frame is whole only after its time on the wire (3.8 ms for
+    a Feedback at 115200 baud). Bytes beyond ``buffer`` bytes of backlog are dropped, as a firmware's full
+    transmit buffer drops them (``overflowed`` counts them).
+    """
 
-    def __init__(self, baud: int, now: float) -> None:
-        self.rate = baud / 10.0
-        self._budget = 0.0
-        self._last = now
+    def __init__(self, baud: int, buffer: int = 256) -> None:
+        self.byte_time = 10.0 / baud
+        self.buffer = buffer
+        self.overflowed = 0
+        self._queue: deque[list] = deque()   # [start of the first byte's transmission [s], bytes]
+        self._free_at = -math.inf
 
-    def allow(self, now: float, wanted: int) -> int:
-        self._budget = min(self._budget + (now - self._last) * self.rate, max(64.0, self.rate * 0.002))
-        self._last = now
-        n = min(wanted, int(self._budget))
-        self._budget -= n
-        return n
+    def send(self, data: bytes, now: float) -> None:
+        if not data:
+            return
+        if (self._free_at - now) / self.byte_time + len(data) > self.buffer:
+            self.overflowed += len(data)
+            return
+        start = max(now, self._free_at)
+        self._queue.append([start, bytearray(data)])
+        self._free_at = start + len(data) * self.byte_time
+
+    def arrived(self, now: float) -> bytes:
+        """The bytes whose last bit is at the far end by ``now``."""
+        out = bytearray()
+        while self._queue:
+            start, data = self._queue[0]
+            n = min(len(data), int((now - start) / self.byte_time + 1e-9))
+            if n <= 0:
+                break
+            out += data[:n]
+            del data[:n]
+            if data:
+                self._queue[0][0] = start + n * self.byte_time
+                break
+            self._queue.popleft()
+        return bytes(out)
+
+    def clear(self) -> None:
+        self._queue.clear()
+        self._free_at = -math.inf
 
 
 class PtyLink:
@@ -115,9 +147,7 @@ class Emulator:
         self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
         self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
         self.link: PtyLink | None = PtyLink(Path(params.link))
-        self._in, self._out = Throttle(params.baud, now), Throttle(params.baud, now)
-        self._pending = bytearray()   # board -> host bytes not yet through the UART
-        self._inbox = bytearray()     # host -> board bytes not yet through the UART
+        self._up, self._down = Uart(params.baud), Uart(params.baud)   # host -> board, board -> host
         self._frozen_until = 0.0
         self._unplugged_until = 0.0
         self._stop = False
@@ -134,13 +164,13 @@ class Emulator:
                 self._frozen_until = now + self.params.freeze_seconds
             elif what == "reboot":
                 self.board.reboot(now)
-                self._pending.clear()
-                self._inbox.clear()
+                self._up.clear()
+                self._down.clear()
             elif what == "unplug" and self.link is not None:
                 self.link.close()
                 self.link = None
-                self._pending.clear()
-                self._inbox.clear()
+                self._up.clear()
+                self._down.clear()
                 self._unplugged_until = now + self.params.unplug_seconds
             elif what == "stop":
                 self._stop = True
@@ -160,18 +190,15 @@ class Emulator:
             data = b""
         except OSError:   # EIO: nobody has the slave open (it stays open here, so this is rare)
             data = b""
-        self._inbox += data
-        n = self._in.allow(now, len(self._inbox))   # bytes beyond the UART's speed have not arrived yet
-        answers = self.board.receive(self.faults_in.apply(bytes(self._inbox[:n])), now) if n else b""
-        del self._inbox[:n]
-        self._pending += self.faults_out.apply(answers + self.board.tick(now))
-        n = self._out.allow(now, len(self._pending))
-        if n:
+        self._up.send(self.faults_in.apply(data), now)
+        answers = self.board.receive(self._up.arrived(now), now)
+        self._down.send(self.faults_out.apply(answers + self.board.tick(now)), now)
+        out = self._down.arrived(now)
+        if out:
             try:
-                os.write(self.link.master, bytes(self._pending[:n]))
+                os.write(self.link.master, out)
             except OSError:   # the tty's buffer is full (nobody reads): like a UART, the bytes are gone
                 pass
-            del self._pending[:n]
 
     def run(self, report=print) -> None:
         """Serve until stopped; ``report(line)`` hears each watchdog trip (times on the monotonic clock)."""
@@ -202,7 +229,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--rate", type=float, default=200.0, help="Feedback rate [Hz]")
     parser.add_argument("--schema", type=lambda s: int(s, 0), default=p.SCHEMA_HASH,
                         help="schema hash to report (another value emulates mismatched firmware)")
+    parser.add_argument("--realtime", action="store_true",
+                        help="run at SCHED_FIFO priority, as the board's MCU runs alone (needs CAP_SYS_NICE)")
     args = parser.parse_args(argv)
+    if args.realtime:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+        except (PermissionError, OSError) as err:
+            print(f"no real-time priority ({err}): the board's timing will show this machine's load", flush=True)
     emulator = Emulator(EmulatorParams(
         link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
         freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds,

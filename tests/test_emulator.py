@@ -1,0 +1,51 @@
+"""The emulator's wire (hexa_hw_bridge.emulator): UART timing and the injected faults, on a simulated clock."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexa_hw_bridge import protocol as p
+from hexa_hw_bridge.emulator import LinkFaults, Uart
+
+
+def test_a_frame_is_whole_only_after_its_time_on_the_wire():
+    uart = Uart(115200)
+    frame = p.encode(p.Feedback(0, (1, 2, 3, 4, 5, 6)), 0)
+    uart.send(frame, 0.0)
+    wire = len(frame) * 10 / 115200   # 3.8 ms for 44 bytes
+    assert uart.arrived(wire - 1e-5) == frame[:-1]
+    assert uart.arrived(wire) == frame[-1:]
+
+
+@pytest.mark.parametrize("baud", [115200, 1_000_000])
+def test_back_to_back_frames_go_at_the_baud_rate(baud):
+    """Frames queued faster than the line carries them arrive at baud / 10 bytes a second, in order."""
+    uart = Uart(baud, buffer=10 ** 6)
+    frames = [p.encode(p.Command((k,) * 6), k) for k in range(100)]
+    for f in frames:
+        uart.send(f, 0.0)
+    got, t = bytearray(), 0.0
+    while len(got) < sum(map(len, frames)):
+        t += 1e-4
+        got += uart.arrived(t)
+    assert bytes(got) == b"".join(frames)
+    assert t == pytest.approx(len(got) * 10 / baud, abs=1e-4)
+
+
+def test_a_full_transmit_buffer_drops_whole_frames():
+    uart = Uart(115200, buffer=100)
+    frame = p.encode(p.Feedback(0, (0,) * 6), 0)
+    for _ in range(5):
+        uart.send(frame, 0.0)
+    assert uart.overflowed == 3 * len(frame)   # two 44-byte frames fit in 100 bytes
+    assert len(uart.arrived(1.0)) == 2 * len(frame)
+
+
+def test_bit_errors_at_the_rate_asked():
+    faults = LinkFaults(1e-3, 0.0, seed=1)
+    data = bytes(200_000)
+    flipped = np.unpackbits(np.frombuffer(faults.apply(data), dtype=np.uint8)).sum()
+    assert flipped == faults.flipped
+    assert flipped == pytest.approx(1e-3 * 8 * len(data), rel=0.05)
+    with pytest.raises(ValueError, match="bit_error_rate"):
+        LinkFaults(0.5, 0.0, seed=0)
