@@ -1,6 +1,12 @@
-"""Helpers of the node-graph integration tests: a sim graph with test parameters, and measurements."""
+"""Helpers of the node-graph integration tests (and benchmarks): the sim graph and the hw graph on the board emulator
+with test parameters, and measurements.
+"""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import threading
 import time
 from pathlib import Path
 
@@ -9,10 +15,13 @@ import numpy as np
 from hexa_control.report import joint_series as joints
 from hexa_control.report import pose_series as poses
 from hexa_control.report import resample
+from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import Graph, load_graph, override
+from hexa_msgs_py.probe import Probe
 
-__all__ = ["sim_graph", "start", "poses", "joints", "tracking_error", "wait_until"]
+__all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "start", "poses", "joints", "tracking_error",
+           "wait_until"]
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", **parameters) -> Graph:
@@ -21,6 +30,51 @@ def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", **parameter
     The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
     """
     return override(load_graph("sim", {"backend": backend}), tmp_path, parameters, drop)
+
+
+def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), **parameters) -> Graph:
+    """The shipped hw graph on the emulator's tty ``link``, with ``parameters`` on top, without ``drop``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    return override(load_graph("hw", {"port": str(link)}), directory, parameters, drop)
+
+
+class EmulatorProcess:
+    """hexa_board_emulator on ``link``; its stdout lines, as (monotonic receive time, text). ``realtime``: at
+    SCHED_FIFO, for the tests that time the board itself (its loop ran 21 ms late once on this loaded VM, and its
+    watchdog with it); not for the closed loop, where its 2000 wake-ups a second at that priority preempted the
+    graph's processes (helix RMS 1.2-5.7 mm against 0.7-1.0 mm without, measured here).
+    """
+
+    def __init__(self, link: Path, *args: str, realtime: bool = False) -> None:
+        self.link = link
+        self.proc = subprocess.Popen([sys.executable, "-m", "hexa_hw_bridge.emulator", "--link", str(link),
+                                      *(["--realtime"] if realtime else []), *args],
+                                     stdout=subprocess.PIPE, text=True)
+        self.lines: list[tuple[float, str]] = []
+        threading.Thread(target=self._read, daemon=True).start()
+        if wait_until(link.exists, 20.0) is None:
+            self.stop()
+            raise AssertionError("the emulator did not publish its tty")
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            self.lines.append((time.monotonic(), line.strip()))
+
+    def signal(self, sig: int) -> float:
+        t = time.monotonic()
+        os.kill(self.proc.pid, sig)
+        return t
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait(timeout=10)
+
+
+def bridge_values(probe: Probe) -> list[dict]:
+    """The bridge's /diagnostics key/values (and message, level), oldest first."""
+    return [{v.key: v.value for v in s.values} | {"message": s.message, "level": s.level}
+            for _, d in probe.take(names.DIAGNOSTICS) for s in d.status if s.name == "/hexa_bridge"]
 
 
 def start(graph: Graph, composed: bool = False) -> Launcher:

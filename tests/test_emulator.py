@@ -49,3 +49,11 @@ def test_bit_errors_at_the_rate_asked():
     assert flipped == pytest.approx(1e-3 * 8 * len(data), rel=0.05)
     with pytest.raises(ValueError, match="bit_error_rate"):
         LinkFaults(0.5, 0.0, seed=0)
+
+
+def test_bytes_read_late_were_on_the_wire_since_the_last_read():
+    """The emulator read the host's frame 30 ms late (it stalled): the frame is whole at once, not 2 ms later."""
+    uart = Uart(115200, buffer=4096)
+    frame = p.encode(p.Command((0,) * 6), 0)
+    uart.send(frame, now=0.030, since=0.0)
+    assert uart.arrived(0.030) == frame

@@ -1,6 +1,7 @@
 # The real robot: the bridge to the Arminno board in place of the plant, with the same control stack as the sim
-# graph (hexa launch hw port:=/dev/ttyUSB0). The PID gains default to Table 2 (motors.yaml): identify and tune
-# the real motors first (hexa sysid --source ros, hexa tune --ros-params) and pass them with a params file.
+# graph (hexa launch hw port:=/dev/ttyUSB0). The PID gains (hw_params.yaml) are SIMC for Table 1's motors and the
+# serial link's delay: identify and tune the real motors first (hexa sysid --source ros, hexa tune --ros-params)
+# and pass theirs with a params file.
 arguments:
   port: /dev/ttyUSB0
 params_file: hw_params.yaml

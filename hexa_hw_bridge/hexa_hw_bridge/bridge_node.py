@@ -22,6 +22,7 @@ guards the command state both threads touch.
 from __future__ import annotations
 
 import math
+import os
 import threading
 from dataclasses import dataclass
 
@@ -48,6 +49,7 @@ __all__ = ["BridgeParams", "BridgeNode", "main"]
 SUPERVISE_PERIOD = 0.02   # [s] reconnection attempts (on the executor: lifecycle transitions run there)
 IDLE_WAIT = 0.01          # [s] the I/O thread's sleep while there is no link
 BATCH_WINDOW = 0.002  # [s] after the first of the six commands, send without the missing ones
+ENABLE_RETRY = 0.05  # [s] while active, a board still reporting itself off gets Enable again (a lost Enable)
 KEEPALIVE = 0.01      # [s] without commands, a Command of what holds (stale motors 0 V) feeds the board's watchdog
 
 
@@ -65,6 +67,9 @@ class BridgeParams:
     backoff_max: float = spec(5.0, "longest wait between reconnection attempts [s]", low=0.05, high=120.0)
     autostart: bool = spec(True, "configure and activate at start, retrying until the port appears",
                            read_only=True)
+    thread_priority: int = spec(50, "SCHED_FIFO priority of this node's threads (1-99; 0: normal scheduling), as "
+                                    "ros2_control's controller_manager takes; needs CAP_SYS_NICE or an rtprio limit",
+                                low=0, high=99, read_only=True)
 
 
 class BridgeNode(LifecycleNode):
@@ -81,6 +86,8 @@ class BridgeNode(LifecycleNode):
         self._last_command_sent = -math.inf
         self._dropped = 0
         self._want_active = False     # activated: the board must be enabled, also after a reconnect
+        self._active = False          # the lifecycle state is active (read by the I/O thread)
+        self._last_enable = -math.inf
         self._next_attempt = 0.0
         self._backoff = 0.2
         self._last_feedback: float | None = None
@@ -101,12 +108,29 @@ class BridgeNode(LifecycleNode):
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)
         self._lock = threading.Lock()
         self._closing = threading.Event()
+        self._realtime = self._set_priority(self.params.thread_priority)   # before the I/O thread: it inherits it
         self.create_timer(SUPERVISE_PERIOD, self._supervise)
         self.create_timer(1.0, self._publish_diagnostics)
         if self.params.autostart:
             self._want_active = True   # the supervise timer configures and activates when the port answers
         self._io = threading.Thread(target=self._serve, name="hexa_bridge_io", daemon=True)
         self._io.start()
+
+    def _set_priority(self, priority: int) -> bool:
+        """SCHED_FIFO for the calling (executor) thread and the threads it starts. Both threads must have it: the
+        I/O thread needs the GIL, and a lower-priority executor thread preempted while holding it would stall
+        the keepalive past the board's watchdog (measured: 20-40 trips in 20 s on a loaded 2-core machine).
+        """
+        if priority == 0:
+            return False
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except OSError as err:
+            self.get_logger().warning(f"no real-time priority ({err}; allow it with CAP_SYS_NICE or an rtprio limit "
+                                      f"in /etc/security/limits.conf): the link's timing will follow this machine's "
+                                      f"load")
+            return False
+        return True
 
     def destroy_node(self) -> None:
         self._closing.set()
@@ -122,18 +146,23 @@ class BridgeNode(LifecycleNode):
 
     def on_activate(self, state) -> TransitionCallbackReturn:
         self._want_active = True
-        return TransitionCallbackReturn.SUCCESS if self._send(p.Enable()) else TransitionCallbackReturn.FAILURE
+        if not self._enable(now_seconds(self)):
+            return TransitionCallbackReturn.FAILURE
+        self._active = True
+        return TransitionCallbackReturn.SUCCESS
 
     def on_deactivate(self, state) -> TransitionCallbackReturn:
-        self._want_active = False
+        self._want_active = self._active = False
         self._send(p.Disable())
         return TransitionCallbackReturn.SUCCESS
 
     def on_cleanup(self, state) -> TransitionCallbackReturn:
+        self._active = False
         self._disconnect("closed (cleanup)")
         return TransitionCallbackReturn.SUCCESS
 
     def on_shutdown(self, state) -> TransitionCallbackReturn:
+        self._active = False
         self._send(p.Disable())
         self._disconnect("shut down")
         return TransitionCallbackReturn.SUCCESS
@@ -244,11 +273,11 @@ class BridgeNode(LifecycleNode):
     def _handle(self, messages: list, now: float) -> None:
         for message in messages:
             if isinstance(message, p.Feedback):
-                self._on_faults(message.faults)
+                self._on_faults(message.faults, now)
                 self._on_feedback(message, now)
             elif isinstance(message, p.Status):
                 self._status = message
-                self._on_faults(message.faults)
+                self._on_faults(message.faults, now)
             elif isinstance(message, p.HelloAck):
                 self._on_hello_ack(message)
         if self._updated and now - self._batch_started >= BATCH_WINDOW or now - self._last_command_sent >= KEEPALIVE:
@@ -266,7 +295,7 @@ class BridgeNode(LifecycleNode):
             ok = self.trigger_configure() == TransitionCallbackReturn.SUCCESS and \
                 self.trigger_activate() == TransitionCallbackReturn.SUCCESS
         else:
-            ok = self._connect() and (self._state() != "active" or self._send(p.Enable()))
+            ok = self._connect() and (not self._active or self._enable(now))
             self._reconnects += ok
         if not ok:
             self._next_attempt = now + self._backoff
@@ -276,15 +305,28 @@ class BridgeNode(LifecycleNode):
         """The lifecycle state's label (unconfigured, inactive, active, finalized)."""
         return self._state_machine.current_state[1]
 
-    def _on_faults(self, faults: int) -> None:
+    def _on_faults(self, faults: int, now: float) -> None:
+        """Count and report a watchdog trip; while active, enable a board that says it is off (the trip, or an
+        Enable lost on the wire), at most every ENABLE_RETRY.
+        """
         if faults & p.FaultFlags.WATCHDOG and not self._faults & p.FaultFlags.WATCHDOG and self._want_active:
             # the board switched the motors off because our frames stopped for its watchdog time (this process
-            # stalled, or the link dropped them): enable it again, and say so
+            # stalled, or the link dropped them)
             self._watchdog_trips += 1
             self.get_logger().warning("the board's watchdog tripped (no frame from the bridge in time): enabling "
                                       "it again")
-            self._send(p.Enable())
         self._faults = faults
+        off = faults & p.FaultFlags.WATCHDOG or (self._status is not None
+                                                 and self._status.state == p.BoardState.DISABLED)
+        if self._active and off and not faults & p.FaultFlags.ESTOP and now - self._last_enable >= ENABLE_RETRY:
+            # with a Hello first: a board that rebooted without its time going back (up for more than half a
+            # wrap) ignores Enable until it is greeted again; a greeted board just answers HelloAck
+            self._send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+            self._enable(now)
+
+    def _enable(self, now: float) -> bool:
+        self._last_enable = now
+        return self._send(p.Enable())
 
     def _on_feedback(self, fb: p.Feedback, now: float) -> None:
         """Publish the encoder angles, stamped with the board's latch time on this node's clock."""
@@ -309,8 +351,8 @@ class BridgeNode(LifecycleNode):
             self.get_logger().error(self._message)
             self._next_attempt = now_seconds(self) + self._backoff
             return
-        if self._state() == "active":
-            self._send(p.Enable())
+        if self._active:
+            self._enable(now_seconds(self))
 
     # --- services and diagnostics -------------------------------------------------------------------------
     def _estop(self, _request, response):
@@ -319,12 +361,13 @@ class BridgeNode(LifecycleNode):
         return response
 
     def _estop_reset(self, _request, response):
-        response.success = self._send(p.EStopReset()) and self._send(p.Enable())
+        response.success = self._send(p.EStopReset()) and self._enable(now_seconds(self))
         response.message = "e-stop released, board enabled" if response.success else "no link to the board"
         return response
 
     def _publish_diagnostics(self) -> None:
-        values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self._reconnects,
+        values = {"port": self.params.port, "baud": self.params.baud, "realtime": self._realtime,
+                  "reconnects": self._reconnects,
                   "watchdog_trips": self._watchdog_trips,
                   "reboots": self._reboots,
                   "dropped_messages": self._dropped, "faults": f"{self._faults:#06x}"}

@@ -74,13 +74,16 @@ class Uart:
         self._queue: deque[list] = deque()   # [start of the first byte's transmission [s], bytes]
         self._free_at = -math.inf
 
-    def send(self, data: bytes, now: float) -> None:
+    def send(self, data: bytes, now: float, since: float | None = None) -> None:
+        """Queue ``data`` at ``now`` [s]; ``since``: the bytes were there since then (read late from the pty, they
+        went onto the wire from that time on).
+        """
         if not data:
             return
         if (self._free_at - now) / self.byte_time + len(data) > self.buffer:
             self.overflowed += len(data)
             return
-        start = max(now, self._free_at)
+        start = max(now if since is None else since, self._free_at)
         self._queue.append([start, bytearray(data)])
         self._free_at = start + len(data) * self.byte_time
 
@@ -147,7 +150,9 @@ class Emulator:
         self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
         self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
         self.link: PtyLink | None = PtyLink(Path(params.link))
-        self._up, self._down = Uart(params.baud), Uart(params.baud)   # host -> board, board -> host
+        # host -> board, with the host's tty buffer (4 KiB); board -> host, with the firmware's (256 B)
+        self._up, self._down = Uart(params.baud, buffer=4096), Uart(params.baud)
+        self._last_read = now
         self._frozen_until = 0.0
         self._unplugged_until = 0.0
         self._stop = False
@@ -190,7 +195,10 @@ class Emulator:
             data = b""
         except OSError:   # EIO: nobody has the slave open (it stays open here, so this is rare)
             data = b""
-        self._up.send(self.faults_in.apply(data), now)
+        # what the host wrote while this loop slept (or this VM stalled it) was on the wire since the last read: a
+        # stall of the emulator must not delay the host's frames into a false watchdog trip
+        self._up.send(self.faults_in.apply(data), now, since=self._last_read)
+        self._last_read = now
         answers = self.board.receive(self._up.arrived(now), now)
         self._down.send(self.faults_out.apply(answers + self.board.tick(now)), now)
         out = self._down.arrived(now)
