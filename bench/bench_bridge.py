@@ -2,9 +2,13 @@
 
 1. Link capacity: the board sends Feedback at the most its UART carries with Status at 10 Hz (PROTOCOL.md's
    capacity) and the host's link (hexa_hw_bridge.link, no ROS) answers every Feedback with a Command, as the
-   bridge does. Achieved Feedback/s received and Command/s applied (distinct echoed seqs) against that maximum.
+   bridge does. Achieved Feedback/s received, and Command/s the board received (its Status.rx_frames), against
+   that maximum (the host answers each Feedback, so both directions carry the Feedback rate).
 2. Round trip at the graph's 200 Hz: a Command sent -> the first Feedback that echoes it (the link's measure).
 3. The bridge node's CPU while the hw graph tracks the helix (from /proc), and its /diagnostics round trip.
+
+The host loop of 1 and 2 runs at SCHED_FIFO 50, as the bridge's threads do; the graphs of 3 start at normal
+priority (their bridge raises its own).
 """
 from __future__ import annotations
 
@@ -41,26 +45,41 @@ def feedback_capacity(baud: int) -> float:
 
 
 def exchange(directory: Path, baud: int, rate: float, seconds: float) -> dict:
-    """The host answering each Feedback with a Command for ``seconds`` (after 1 s of warm-up)."""
+    """The host answering each Feedback with a Command for ``seconds`` (after 1 s of warm-up), at SCHED_FIFO 50
+    (the bridge's own priority, BridgeParams.thread_priority) if the machine allows it.
+    """
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(50))
+    except OSError as err:
+        print(f"(no SCHED_FIFO for the host loop: {err})")
+    try:
+        return _exchange(directory, baud, rate, seconds)
+    finally:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))   # the graphs started later: normal priority
+
+
+def _exchange(directory: Path, baud: int, rate: float, seconds: float) -> dict:
     emulator = EmulatorProcess(directory / f"tty_{baud}_{rate:.0f}", "--baud", str(baud), "--rate", f"{rate}",
                                realtime=True)   # the board's timing, not this machine's load
     try:
         link = BoardLink(str(emulator.link), baud)
         link.open(2.0)
         link.send(p.Enable())
-        feedback, echoes, t_start = 0, set(), time.monotonic() + 1.0
+        feedback, received, t_start = 0, [], time.monotonic() + 1.0
         while (now := time.monotonic()) < t_start + seconds:
             for message in link.poll(timeout=0.002):
                 if isinstance(message, p.Feedback):
                     link.send(p.Command((0,) * 6))
-                    if now >= t_start:
-                        feedback += 1
-                        echoes.add(message.command_seq)
+                    feedback += now >= t_start
+                elif isinstance(message, p.Status) and now >= t_start:
+                    received.append((now, message.rx_frames))   # the board's count of frames it took (u16)
         quality = link.quality()
         link.close()
     finally:
         emulator.stop()
-    return {"feedback": feedback / seconds, "commands": len(echoes) / seconds, "rtt_median": quality.rtt_median,
+    t0, t1 = received[0][0], received[-1][0]
+    commands = sum((b - a) % 65536 for (_, a), (_, b) in zip(received, received[1:], strict=False))
+    return {"feedback": feedback / seconds, "commands": commands / (t1 - t0), "rtt_median": quality.rtt_median,
             "rtt_p99": quality.rtt_p99, "crc_errors": quality.crc_errors}
 
 
@@ -93,8 +112,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         print(f"\n## Serial bridge through the emulator's pty ({cpu}, {os.cpu_count()} cores)\n")
-        print("| baud | theoretical Feedback/s | achieved Feedback/s | applied Command/s | round trip at the max "
-              "rate, median / p99 |")
+        print("| baud | theoretical Feedback/s | achieved Feedback/s | Command/s the board received | round trip at "
+              "the max rate, median / p99 |")
         print("| --- | --- | --- | --- | --- |")
         for baud in BAUDS:
             cap = feedback_capacity(baud)

@@ -17,6 +17,8 @@ from . import protocol as p
 
 __all__ = ["BoardConfig", "Board"]
 
+LATE = 0.025   # [s] a tick later than this (and than two periods) skips the latches missed
+
 
 @dataclass(frozen=True)
 class BoardConfig:
@@ -44,6 +46,7 @@ class Board:
         self.resolution = motors.encoder_resolution
         self.motors = MotorBank(motors, config.physics_dt, np.asarray(theta0, dtype=float))
         self.watchdog_trips: list[tuple[float, float]] = []   # (when the motors went off, the last host frame) [s]
+        self.feedback_sent = self.rx_frames_total = 0          # since the emulator started (across reboots)
         self._boot_state(now)
 
     def _boot_state(self, now: float) -> None:
@@ -73,6 +76,7 @@ class Board:
         out = bytearray()
         for seq, message in self.decoder.feed(data):
             self.rx_frames += 1
+            self.rx_frames_total += 1
             self.last_host_frame = now
             out += self._handle(seq, message)
         if self.decoder.stats.dropped != self.rx_errors_seen:
@@ -137,8 +141,8 @@ class Board:
 
         The encoders are latched on the control period's grid (boot + k / control_rate_hz), as a hardware timer
         would: a late call computes the latches it missed from the motor model, so the emulator's own scheduling
-        does not show in the board times. A call later than two periods (the emulator stalled) skips to the
-        latest latch.
+        does not show in the board times. A call later than LATE (the emulator stalled) skips to the latest latch:
+        a burst of stale angles would only delay the fresh ones on the wire.
         """
         cfg = self.config
         period = 1.0 / cfg.control_rate_hz
@@ -147,13 +151,14 @@ class Board:
             self.faults |= p.FaultFlags.WATCHDOG
             self.watchdog_trips.append((now, self.last_host_frame))
         due = self.boot + self._latch * period
-        if now - due > 2 * period:
+        if now - due > max(2 * period, LATE):
             self._latch += int((now - due) / period)
         out = bytearray()
         while (due := self.boot + self._latch * period) <= now:
             self._advance(due)
             out += self._send(p.Feedback(self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF))
             self._latch += 1
+            self.feedback_sent += 1
         self._advance(now)
         changed = (self.state, self.faults) != self._reported
         if now >= self._next_status or changed:

@@ -150,9 +150,11 @@ class Emulator:
         self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
         self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
         self.link: PtyLink | None = PtyLink(Path(params.link))
-        # host -> board, with the host's tty buffer (4 KiB); board -> host, with the firmware's (256 B)
-        self._up, self._down = Uart(params.baud, buffer=4096), Uart(params.baud)
+        # host -> board, with the host's tty buffer (4 KiB); board -> host, with the firmware's (1 KiB)
+        self._up, self._down = Uart(params.baud, buffer=4096), Uart(params.baud, buffer=1024)
         self._last_read = now
+        self._unwritten = b""   # board -> host bytes the tty did not take yet
+        self.lost_bytes = 0
         self._frozen_until = 0.0
         self._unplugged_until = 0.0
         self._stop = False
@@ -176,6 +178,7 @@ class Emulator:
                 self.link = None
                 self._up.clear()
                 self._down.clear()
+                self._unwritten = b""
                 self._unplugged_until = now + self.params.unplug_seconds
             elif what == "stop":
                 self._stop = True
@@ -201,12 +204,15 @@ class Emulator:
         self._last_read = now
         answers = self.board.receive(self._up.arrived(now), now)
         self._down.send(self.faults_out.apply(answers + self.board.tick(now)), now)
-        out = self._down.arrived(now)
+        out = self._unwritten + self._down.arrived(now)
         if out:
             try:
-                os.write(self.link.master, out)
-            except OSError:   # the tty's buffer is full (nobody reads): like a UART, the bytes are gone
-                pass
+                written = os.write(self.link.master, out)
+            except OSError:   # the tty's buffer is full
+                written = 0
+            # what the tty did not take now goes next time; beyond 4 KiB nobody reads: those bytes are gone
+            self._unwritten = out[written:][-4096:]
+            self.lost_bytes += max(0, len(out) - written - 4096)
 
     def run(self, report=print) -> None:
         """Serve until stopped; ``report(line)`` hears each watchdog trip (times on the monotonic clock)."""
@@ -222,6 +228,8 @@ class Emulator:
         finally:
             if self.link is not None:
                 self.link.close()
+            report(f"stats: {self.board.feedback_sent} Feedback sent, {self._down.overflowed} bytes over the transmit "
+                   f"buffer, {self.lost_bytes} bytes the tty did not take, {self.board.rx_frames_total} host frames")
 
 
 def main(argv: list[str] | None = None) -> None:
