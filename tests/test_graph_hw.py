@@ -63,19 +63,24 @@ HELIX = {"turns": 1.75, "rise": 0.006, "start_delay": 2.5, "period": 8.0}   # 14
 WINDOW = (1.0, 13.0)   # [s] of the motion judged: the longer, the less one of this VM's stalls weighs
 
 
-def helix_rms(launcher, probe: Probe) -> float:
-    """RMS plate error [m] (FK of the encoders against x_d) over WINDOW of the helix's motion."""
+def helix_rms(launcher, probe: Probe) -> tuple[float, float]:
+    """RMS plate error [m] (FK of the encoders against x_d) over WINDOW of the helix's motion, and the median of
+    its four 3 s quarters' RMS.
+    """
     try:
         assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
         time.sleep(HELIX["start_delay"] + WINDOW[1] + 0.5)
         desired = probe.take(names.POSE_DESIRED)
         t0 = poses(desired)[0][0] + HELIX["start_delay"]
-        err = tracking_error(probe.take(names.PLATE_POSE), desired, t0 + WINDOW[0], t0 + WINDOW[1])
+        actual = probe.take(names.PLATE_POSE)
+        err = tracking_error(actual, desired, t0 + WINDOW[0], t0 + WINDOW[1])
+        edges = np.linspace(t0 + WINDOW[0], t0 + WINDOW[1], 5)
+        quarters = [tracking_error(actual, desired, a, b) for a, b in zip(edges, edges[1:], strict=False)]
     finally:
         codes = launcher.stop()
     assert all(code == 0 for code in codes.values()), codes
     assert len(err) > 0.5 * (WINDOW[1] - WINDOW[0]) / PERIOD, len(err)   # FK at >= 100 Hz received
-    return float(np.sqrt(np.mean(err ** 2)))
+    return float(np.sqrt(np.mean(err ** 2))), float(np.median([np.sqrt(np.mean(q ** 2)) for q in quarters]))
 
 
 def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, emulators):
@@ -86,7 +91,10 @@ def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, emulators)
     Both graphs run composed (``hexa launch G --composed``: one process, the bridge's SCHED_FIFO for all of it), the
     way to deploy the stack on a 2-core PC. With eleven processes on this VM's 2 cores the same comparison measured
     0.65-1.2 mm against 0.5-0.65 mm: the VM's stalls of the bridge (its watchdog tripped 2-15 times a run) decide
-    the ratio, not the link.
+    the ratio, not the link. Composed, one stall still weighs: the 12 s RMS measured 0.41-1.0 mm on the emulator
+    and 0.40-0.91 mm on the motor model (the plant pauses through a stall of its process, the emulator runs on
+    like a board). So the 2x is judged on the median of the four 3 s quarters' RMS, which one stall cannot move;
+    the whole window's RMS is printed beside it.
     """
     hw_params = yaml.safe_load(load_graph("hw").params_file.read_text())
     gains = {f"motor_{i}_pid": hw_params[f"motor_{i}_pid"]["ros__parameters"] for i in range(1, 7)}   # the same PIDs
@@ -107,11 +115,14 @@ def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, emulators)
                 assert int(values[-1]["crc_errors"]) + int(values[-1]["frames_dropped"]) > 0, values[-1]
     finally:
         probe.close()
-    print(f"helix RMS: motor model {reference * 1e3:.3f} mm, emulator {rms['clean'] * 1e3:.3f} mm, with bit errors "
-          f"{rms['bit errors'] * 1e3:.3f} mm; bridge: {values[-1]}")
-    assert rms["clean"] <= 2.0 * reference, (reference, rms)
-    # keeps tracking: measured 0.68-1.4 mm (a link that lost the board measured 30-80 mm before the Enable retry)
-    assert rms["bit errors"] <= 3e-3, (reference, rms)
+    def mm(pair: tuple[float, float]) -> str:
+        return f"{1e3 * pair[0]:.3f} / {1e3 * pair[1]:.3f} mm"
+
+    print(f"helix RMS (12 s / median quarter): motor model {mm(reference)}, emulator {mm(rms['clean'])}, with bit "
+          f"errors {mm(rms['bit errors'])}; bridge: {values[-1]}")
+    assert rms["clean"][1] <= 2.0 * reference[1], (reference, rms)
+    # keeps tracking: measured 0.41-1.4 mm (a link that lost the board measured 30-80 mm before the Enable retry)
+    assert rms["bit errors"][0] <= 3e-3, (reference, rms)
 
 
 def test_faults_on_the_emulator(tmp_path, probe, emulators):

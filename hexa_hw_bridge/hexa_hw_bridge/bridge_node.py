@@ -343,8 +343,11 @@ class BridgeNode(LifecycleNode):
 
     def _on_hello_ack(self, ack: p.HelloAck) -> None:
         """The answer to the Hello after a reboot: check it as at configure, and enable the board if active."""
+        link = self.link
+        if link is None:
+            return   # closed meanwhile (cleanup)
         try:
-            self.link.accept(ack)
+            link.accept(ack)
         except HandshakeError as err:
             self._disconnect(str(err))
             self._level = ERROR
