@@ -11,7 +11,8 @@ covers a dead bridge; when it trips on a live one (a stall), the bridge enables 
 When the port fails the bridge reports it, reconnects with backoff and, if it was active, enables the board
 again. No Feedback for ``missed_frames`` periods: the board is reported silent. A missing reading is never
 published as a zero: /joint_states simply stops. /diagnostics carries the link quality (frames/s, CRC errors,
-sequence gaps, round-trip time), the board's state and fault flags.
+sequence gaps, round-trip time), the board's state and fault flags. Each Command frame sent is also published on
+names.BRIDGE_VOLTAGE (JointState effort [V], stamped when sent), as the plant publishes what it applied.
 
 Threads: the serial port is served by a thread of its own that sleeps in select() until bytes arrive or a deadline
 (batch window, keepalive, silence) is due, so a Feedback is published as soon as it is read and the executor
@@ -30,7 +31,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
+from std_msgs.msg import Float64, Header
 from std_srvs.srv import Trigger
 
 from hexa_description import load_motors
@@ -101,6 +102,7 @@ class BridgeNode(LifecycleNode):
         self._message, self._level = "unconfigured", WARN
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
+        self._pub_voltage = self.create_publisher(JointState, names.BRIDGE_VOLTAGE, qos.STATE_QOS)
         for i in range(1, 7):
             self.create_subscription(Float64, names.motor_command(i), lambda m, k=i - 1: self._on_command(k, m),
                                      qos.COMMAND_QOS)
@@ -235,8 +237,10 @@ class BridgeNode(LifecycleNode):
             return
         timeout = self.params.command_timeout
         volts = [v if now - t <= timeout else 0.0 for v, t in self._commands]
-        self._send(p.Command(tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v))))
-                                   for v in volts)))
+        millivolts = tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v)))) for v in volts)
+        if self._send(p.Command(millivolts)):   # what the board applies on arrival [V], stamped when sent
+            self._pub_voltage.publish(JointState(header=Header(stamp=seconds_to_stamp(now)),
+                                                 name=list(names.JOINT_NAMES), effort=[1e-3 * mv for mv in millivolts]))
 
     def _supervise(self) -> None:
         """Without a link: configure and activate (autostart), or reconnect after a loss, with backoff."""

@@ -110,8 +110,8 @@ class BoardLink:
                 raise LinkLost(f"{self.port_name}: write failed: {err}") from err
             if isinstance(message, p.Command):
                 self._sent[seq] = time.monotonic()
-                if len(self._sent) > 2000:
-                    for old in sorted(self._sent)[:1000]:
+                if len(self._sent) > 2000:   # the oldest half (insertion order; seq wraps at 65536)
+                    for old in list(self._sent)[:1000]:
                         del self._sent[old]
             return seq
 

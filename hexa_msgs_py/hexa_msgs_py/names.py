@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 __all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
-           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BASE_FRAME", "PLATE_FRAME",
-           "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
+           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BRIDGE_VOLTAGE", "BASE_FRAME",
+           "PLATE_FRAME", "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
            "motor_command"]
 
 N_MOTORS = 6
@@ -19,6 +19,7 @@ PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK 
 DIAGNOSTICS = "/diagnostics"               # diagnostic_msgs/DiagnosticArray
 CLOCK = "/clock"                           # rosgraph_msgs/Clock, when the plant publishes simulated time
 APPLIED_VOLTAGE = "/hexa_plant/applied_voltage"  # sensor_msgs/JointState, effort = voltage applied [V]
+BRIDGE_VOLTAGE = "/hexa_bridge/applied_voltage"  # sensor_msgs/JointState, effort = voltage sent to the board [V]
 # Simulator ground truth, for evaluation only (no controller may subscribe): the true plate pose (frame base_link)
 # and the force the environment exerts on the tool ({O}, N; the point of contact is the tool's tip).
 TRUE_PLATE_POSE = "/hexa_plant/ground_truth/plate_pose"        # geometry_msgs/PoseStamped
