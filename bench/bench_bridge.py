@@ -23,7 +23,7 @@ from pathlib import Path
 from diagnostic_msgs.msg import DiagnosticArray
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from graph_tools import EmulatorProcess, bridge_values, hw_graph, start  # noqa: E402
+from graph_tools import EmulatorProcess, bridge_values, cpu_seconds, hw_graph, start  # noqa: E402
 
 from hexa_hw_bridge import protocol as p  # noqa: E402
 from hexa_hw_bridge.link import BoardLink  # noqa: E402
@@ -32,11 +32,6 @@ from hexa_msgs_py.probe import Probe  # noqa: E402
 
 BAUDS = (115200, 1_000_000)
 STATUS_RATE = 10.0   # [Hz] (board.BoardConfig.status_rate_hz)
-
-
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def feedback_capacity(baud: int) -> float:

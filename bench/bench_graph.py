@@ -21,15 +21,10 @@ import numpy as np
 from sensor_msgs.msg import JointState
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from graph_tools import sim_graph, start  # noqa: E402
+from graph_tools import cpu_seconds, sim_graph, start  # noqa: E402
 
 from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.probe import Probe  # noqa: E402
-
-
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _stamp(msg) -> int:

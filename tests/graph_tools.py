@@ -4,6 +4,7 @@ with test parameters, and measurements.
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 import threading
@@ -20,8 +21,8 @@ from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.probe import Probe
 
-__all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "start", "poses", "joints", "tracking_error",
-           "wait_until"]
+__all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_and_wait_for_zero_volts", "start",
+           "poses", "joints", "tracking_error", "cpu_seconds", "wait_until"]
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", **parameters) -> Graph:
@@ -71,6 +72,29 @@ class EmulatorProcess:
             self.proc.wait(timeout=10)
 
 
+def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
+    """SIGKILL PID ``node`` once ``topic`` (JointState, effort = voltages [V]) drives motor ``k``; asserts that motor
+    ``k`` then goes to 0 V and stays there over ``settle`` s while the others are driven in half of the messages at
+    least (a stall of this VM over the timeout cuts them all); returns the seconds from the kill to the first 0 V
+    (message stamps).
+    """
+    voltages = lambda: probe.take(topic)   # noqa: E731
+    assert wait_until(lambda: voltages() and voltages()[-1][1].effort[k] != 0.0, 5.0) is not None, \
+        f"motor {k + 1} was never driven"
+    os.kill(launcher.processes[node].pid, signal.SIGKILL)
+    killed = time.time()
+    stamp = lambda m: m.header.stamp.sec + m.header.stamp.nanosec * 1e-9   # noqa: E731
+    after = lambda: [m for _, m in voltages() if stamp(m) > killed]   # noqa: E731
+    assert wait_until(lambda: any(m.effort[k] == 0.0 for m in after()), 5.0) is not None, f"motor {k + 1} never 0 V"
+    zero = next(stamp(m) for m in after() if m.effort[k] == 0.0)
+    time.sleep(settle)
+    since = [m.effort for m in after() if stamp(m) >= zero]
+    assert all(e[k] == 0.0 for e in since), f"motor {k + 1} stays at 0 V"
+    driven = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != k) for e in since])
+    assert driven >= 0.5, f"the other motors were driven in only {driven:.0%} of the messages"
+    return zero - killed
+
+
 def bridge_values(probe: Probe) -> list[dict]:
     """The bridge's /diagnostics key/values (and message, level), oldest first."""
     return [{v.key: v.value for v in s.values} | {"message": s.message, "level": s.level}
@@ -91,6 +115,12 @@ def tracking_error(actual, desired, t_from: float, t_to: float) -> np.ndarray:
     m = (ta >= t_from) & (ta <= t_to) & (ta >= td[0]) & (ta <= td[-1])
     ref = resample(ta[m], td, pd[:, :3])
     return np.linalg.norm(pa[m, :3] - ref, axis=1)
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time [s] a process has used (/proc/PID/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def wait_until(predicate, timeout: float, step: float = 0.05) -> float | None:

@@ -14,7 +14,17 @@ import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from graph_tools import EmulatorProcess, bridge_values, hw_graph, poses, sim_graph, start, tracking_error, wait_until
+from graph_tools import (
+    EmulatorProcess,
+    bridge_values,
+    hw_graph,
+    kill_and_wait_for_zero_volts,
+    poses,
+    sim_graph,
+    start,
+    tracking_error,
+    wait_until,
+)
 from sensor_msgs.msg import JointState
 
 from hexa_hw_bridge import protocol as p
@@ -169,21 +179,8 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within command_timeout
         timeout = 0.1   # BridgeParams.command_timeout, hw_params.yaml
-        sent = lambda: probe.take(names.BRIDGE_VOLTAGE)   # noqa: E731
-        assert wait_until(lambda: sent() and sent()[-1][1].effort[2] != 0.0, 5.0) is not None, "motor 3 not driven"
-        os.kill(launcher.processes["motor_3_pid"].pid, signal.SIGKILL)
-        killed = time.time()
-        stamp = lambda m: m.header.stamp.sec + m.header.stamp.nanosec * 1e-9   # noqa: E731 (when the bridge sent it)
-        after = lambda: [m for _, m in sent() if stamp(m) > killed]   # noqa: E731
-        assert wait_until(lambda: any(m.effort[2] == 0.0 for m in after()), 5.0) is not None
-        zero = next(stamp(m) for m in after() if m.effort[2] == 0.0)
-        time.sleep(0.3)
-        since = [m.effort for m in after() if stamp(m) >= zero]
-        assert all(e[2] == 0.0 for e in since), "motor 3 stays at 0 V"
-        driven = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != 2) for e in since])
-        assert driven >= 0.5, f"the other motors were driven in only {driven:.0%} of the frames"
+        zero_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
         # its last command came before the kill; 0 V within the timeout, plus the 10 ms keepalive and scheduling
-        zero_ms = 1e3 * (zero - killed)
         assert zero_ms <= 1e3 * timeout + 20.0, f"0 V after {zero_ms:.0f} ms"
         # kill the bridge: the board's watchdog
         bridge_pid = launcher.processes["hexa_bridge"].pid

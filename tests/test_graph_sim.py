@@ -1,15 +1,13 @@
 """The sim node graph over real DDS: helix tracking, live parameters, faults (issue: node graph)."""
 from __future__ import annotations
 
-import os
-import signal
 import time
 
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from graph_tools import joints, poses, sim_graph, start, tracking_error, wait_until
+from graph_tools import joints, kill_and_wait_for_zero_volts, poses, sim_graph, start, tracking_error
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
@@ -142,24 +140,11 @@ def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     try:
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40)
         time.sleep(2.0)
-        applied = lambda: observer.take(names.APPLIED_VOLTAGE)[-1][1].effort[2]
-        assert wait_until(lambda: applied() != 0.0, 5.0) is not None, "motor 3 was never driven"
-        os.kill(launcher.processes["motor_3_pid"].pid, signal.SIGKILL)
-        killed = time.time()
-        stamp = lambda m: m.header.stamp.sec + m.header.stamp.nanosec * 1e-9  # the plant's tick time
-        after = lambda: [m for _, m in observer.take(names.APPLIED_VOLTAGE) if stamp(m) > killed]
-        assert wait_until(lambda: any(m.effort[2] == 0.0 for m in after()), 5.0) is not None
-        zero = next(stamp(m) for m in after() if m.effort[2] == 0.0)
-        time.sleep(0.5)
-        since = [m.effort for m in after() if stamp(m) >= zero]
-        assert all(e[2] == 0.0 for e in since), "motor 3 stays at 0 V"
-        # the others keep their commands (not in every sample: a stall of this VM over the timeout cuts them all)
-        driven = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != 2) for e in since])
-        assert driven >= 0.5, f"the other motors were driven in only {driven:.0%} of the samples"
+        delay = kill_and_wait_for_zero_volts(launcher, observer, names.APPLIED_VOLTAGE, "motor_3_pid", 2, settle=0.5)
         # the last command was sent before the kill; 0 V must follow within the timeout of its arrival, sampled at
         # 100 Hz (+10 ms); the plant may take that last command in a few ms late when this VM stalls its process
         # (+10 ms: one run measured 113 ms)
-        assert zero - killed <= timeout + 0.02, f"0 V after {(zero - killed) * 1e3:.0f} ms"
+        assert delay <= timeout + 0.02, f"0 V after {delay * 1e3:.0f} ms"
         time.sleep(1.2)
         msgs = [s.message for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
                 if s.name.endswith("hexa_plant")]
