@@ -26,7 +26,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from graph_tools import EmulatorProcess, bridge_values, cpu_seconds, hw_graph, start  # noqa: E402
 
 from hexa_hw_bridge import protocol as p  # noqa: E402
+from hexa_hw_bridge.bridge_node import BridgeParams  # noqa: E402
 from hexa_hw_bridge.link import BoardLink  # noqa: E402
+from hexa_hw_bridge.realtime import set_fifo  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.probe import Probe  # noqa: E402
 
@@ -43,14 +45,12 @@ def exchange(directory: Path, baud: int, rate: float, seconds: float) -> dict:
     """The host answering each Feedback with a Command for ``seconds`` (after 1 s of warm-up), at SCHED_FIFO 50
     (the bridge's own priority, BridgeParams.thread_priority) if the machine allows it.
     """
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(50))
-    except OSError as err:
+    if (err := set_fifo(BridgeParams().thread_priority)) is not None:
         print(f"(no SCHED_FIFO for the host loop: {err})")
     try:
         return _exchange(directory, baud, rate, seconds)
     finally:
-        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))   # the graphs started later: normal priority
+        set_fifo(0)   # the graphs started later: normal priority
 
 
 def _exchange(directory: Path, baud: int, rate: float, seconds: float) -> dict:

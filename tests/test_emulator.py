@@ -57,3 +57,11 @@ def test_bytes_read_late_were_on_the_wire_since_the_last_read():
     frame = p.encode(p.Command((0,) * 6), 0)
     uart.send(frame, now=0.030, since=0.0)
     assert uart.arrived(0.030) == frame
+
+
+def test_realtime_priority_out_of_range_is_refused():
+    from hexa_hw_bridge.realtime import set_fifo
+
+    with pytest.raises(ValueError, match="0 \\(normal\\) to 99"):
+        set_fifo(100)
+    assert set_fifo(0) is None   # normal scheduling is always allowed

@@ -23,7 +23,6 @@ guards the command state both threads touch.
 from __future__ import annotations
 
 import math
-import os
 import threading
 from dataclasses import dataclass
 
@@ -44,6 +43,7 @@ from hexa_msgs_py.spec import spec
 from . import protocol as p
 from .board_clock import BoardClock
 from .link import BoardLink, HandshakeError, LinkLost
+from .realtime import set_fifo
 
 __all__ = ["BridgeParams", "BridgeNode", "main"]
 
@@ -125,9 +125,7 @@ class BridgeNode(LifecycleNode):
         """
         if priority == 0:
             return False
-        try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        except OSError as err:
+        if (err := set_fifo(priority)) is not None:
             self.get_logger().warning(f"no real-time priority ({err}; allow it with CAP_SYS_NICE or an rtprio limit "
                                       f"in /etc/security/limits.conf): the link's timing will follow this machine's "
                                       f"load")

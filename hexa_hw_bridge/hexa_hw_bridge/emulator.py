@@ -28,10 +28,12 @@ from hexa_kinematics import HexaKinematics
 
 from . import protocol as p
 from .board import Board, BoardConfig
+from .realtime import set_fifo
 
 __all__ = ["LinkFaults", "Uart", "PtyLink", "Emulator", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
+REALTIME_PRIORITY = 10   # --realtime: SCHED_FIFO below the bridge's threads (BridgeParams.thread_priority 50)
 
 
 class LinkFaults:
@@ -67,7 +69,7 @@ class Uart:
     transmit buffer drops them (``overflowed`` counts them).
     """
 
-    def __init__(self, baud: int, buffer: int = 256) -> None:
+    def __init__(self, baud: int, buffer: int = 1024) -> None:
         self.byte_time = 10.0 / baud
         self.buffer = buffer
         self.overflowed = 0
@@ -151,7 +153,7 @@ class Emulator:
         self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
         self.link: PtyLink | None = PtyLink(Path(params.link))
         # host -> board, with the host's tty buffer (4 KiB); board -> host, with the firmware's (1 KiB)
-        self._up, self._down = Uart(params.baud, buffer=4096), Uart(params.baud, buffer=1024)
+        self._up, self._down = Uart(params.baud, buffer=4096), Uart(params.baud)
         self._last_read = now
         self._unwritten = b""   # board -> host bytes the tty did not take yet
         self.lost_bytes = 0
@@ -248,11 +250,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--realtime", action="store_true",
                         help="run at SCHED_FIFO priority, as the board's MCU runs alone (needs CAP_SYS_NICE)")
     args = parser.parse_args(argv)
-    if args.realtime:
-        try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
-        except (PermissionError, OSError) as err:
-            print(f"no real-time priority ({err}): the board's timing will show this machine's load", flush=True)
+    if args.realtime and (err := set_fifo(REALTIME_PRIORITY)) is not None:
+        print(f"no real-time priority ({err}): the board's timing will show this machine's load", flush=True)
     emulator = Emulator(EmulatorParams(
         link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
         freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds,
