@@ -25,12 +25,13 @@ __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_an
            "poses", "joints", "tracking_error", "cpu_seconds", "wait_until"]
 
 
-def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", **parameters) -> Graph:
-    """The shipped sim graph on ``backend`` with ``parameters`` ({node: {name: value}}) on top of its params file.
+def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", **parameters) -> Graph:
+    """The shipped sim graph on ``backend`` and ``clock`` with ``parameters`` ({node: {name: value}}) on top of its
+    params file.
 
     The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
     """
-    return override(load_graph("sim", {"backend": backend}), tmp_path, parameters, drop)
+    return override(load_graph("sim", {"backend": backend, "clock": clock}), tmp_path, parameters, drop)
 
 
 def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), **parameters) -> Graph:

@@ -10,7 +10,6 @@ from builtin_interfaces.msg import Time
 from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import Stores, get_typestore
-from std_msgs.msg import Float64
 
 from hexa_control.motor_experiments import PlantIO
 from hexa_control.pid import PidParams
@@ -20,7 +19,7 @@ from hexa_control.tuning import tune
 from hexa_description import load_motors
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.main import main as hexa_main
-from hexa_msgs_py.convert import joints_to_msg
+from hexa_msgs_py.convert import command_to_msg, joints_to_msg
 from hexa_sim.plant import HexaPlant, PlantConfig
 
 MOTORS = load_motors()
@@ -42,7 +41,7 @@ def write_bag(path, log, motors=range(6)) -> None:
     store = get_typestore(Stores.ROS2_JAZZY)
     with Writer(path, version=9) as writer:
         js = writer.add_connection(names.JOINT_STATES, "sensor_msgs/msg/JointState", typestore=store)
-        cmds = {i: writer.add_connection(names.motor_command(i + 1), "std_msgs/msg/Float64", typestore=store)
+        cmds = {i: writer.add_connection(names.motor_command(i + 1), "sensor_msgs/msg/JointState", typestore=store)
                 for i in motors}
         for t, angles, volts in log:
             ns = int(round((100.0 + t) * 1e9))
@@ -50,7 +49,8 @@ def write_bag(path, log, motors=range(6)) -> None:
             msg = joints_to_msg(angles, Time(sec=sec, nanosec=nanosec))
             writer.write(js, ns, serialize_message(msg))
             for i, conn in cmds.items():  # a command follows its measurement by 1 ms
-                writer.write(conn, ns + 1_000_000, serialize_message(Float64(data=float(volts[i]))))
+                command = command_to_msg(names.JOINT_NAMES[i], float(volts[i]), msg.header.stamp)
+                writer.write(conn, ns + 1_000_000, serialize_message(command))
 
 
 @pytest.mark.slow

@@ -36,7 +36,7 @@ def run_contact_graph(bag: Path, trials: int = 3, law: str = "normalised", start
     """
     setup = ContactSetup()
     trial, env = setup.trial, setup.environment
-    graph = load_graph("sim", {"backend": "pybullet"})
+    graph = load_graph("sim", {"backend": "pybullet", "clock": "wall"})
     home = np.asarray(load_geometry().home_pose, dtype=float)
     down = trial.waypoints(home)[-1]
     params = {"hexa_plant": {"environment": "flat", "surface_height": env.height, "surface_stiffness": env.stiffness},

@@ -1,11 +1,12 @@
 """``hexa_supervisor``: the force/position hybrid supervisor of Fig. 5 (hexa_control.hybrid) between the
 trajectory (/plate/pose_desired, x_d) and the kinematics node (/plate/pose_reference, x_r).
 
-It reads /plate/pose (x_c, FK of the encoders) and /ft_sensor/wrench (the tared F/T reading). With no axis
-force-controlled (``selection`` all 0, the sim graph's default) it forwards each x_d through the safety limits
-(speed, workspace); with force axes it runs the impedance at every wrench message. Without an F/T reading yet
-it does not command the force axes and says so; when x_c or the readings are older than ``input_timeout`` it
-holds the last reference, republished every HOLD_PERIOD (never a made-up zero force), and reports an error.
+It reads /plate/pose (x_c, FK of the encoders) and /ft_sensor/wrench (the tared F/T reading); the policy (stale
+inputs, hold, trials) is hexa_control.supervisor_runtime's. ``clock: wall``: with no axis force-controlled
+(``selection`` all 0, the sim graph's default) it forwards each x_d through the safety limits (speed, workspace);
+with force axes it runs the impedance at every wrench message; while it holds, the held reference is republished
+every HOLD_PERIOD. ``clock: lockstep``: one step per tick, once x_d, x_c and (with a force axis) the F/T reading
+stamped with the tick are in; a refused step answers the tick with the held reference.
 
 Learning (B_d, K_d by the ILC of eq. 31): ``~/start_learning`` starts a trial, ``~/stop_learning`` ends it and
 learns from it; ``~/reset_learning`` goes back to the B_d, K_d parameters; ``~/reset_collision`` releases a latched
@@ -17,7 +18,6 @@ collision; ``~/zero_ft_sensor`` forwards a tare to the plant or bridge (names.ZE
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass
 
 import numpy as np
 import rclpy
@@ -35,56 +35,43 @@ from hexa_msgs_py.convert import (
     msg_to_pose,
     msg_to_wrench,
     pose_to_msg,
-    seconds_to_stamp,
+    stamp_to_ns,
     stamp_to_seconds,
     wrench_to_msg,
 )
-from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
+from hexa_msgs_py.lockstep import LastAnswer, StampSync
+from hexa_msgs_py.node import OK, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
-from hexa_msgs_py.spec import spec
 
-from .hybrid import HybridSupervisor, SupervisorParams
+from .hybrid import SupervisorParams
 from .ilc import IlcParams
-from .impedance import ImpedanceParams, impedance_defaults
+from .impedance import ImpedanceParams
 from .safety import SafetyParams
+from .supervisor_runtime import SupervisorNodeParams, SupervisorRuntime, impedance_overrides
 
-__all__ = ["SupervisorNodeParams", "HybridSupervisorNode", "main"]
+__all__ = ["HybridSupervisorNode", "main"]
 
 HOLD_PERIOD = 0.05      # [s] without a fresh x_r the last one is republished this often (the PIDs time out at 0.5 s)
 IMPEDANCE_PERIOD = 0.05  # [s] ~/impedance at most this often (state for plots and bags, not for control)
 
 
-@dataclass(frozen=True)
-class SupervisorNodeParams:
-    input_timeout: float = spec(0.2, "x_c or an F/T reading older than this [s]: hold the last reference",
-                                low=0.01, high=10.0)
-    ft_service: str = spec(names.ZERO_FT_SERVICE, "the plant's or bridge's tare service (std_srvs/Trigger)",
-                           read_only=True)
-
-
 class HybridSupervisorNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_supervisor", **kwargs)
+        self.lockstep = declare_clock(self)
         kin = HexaKinematics()
         self.node_params = declare(self, SupervisorNodeParams).value
-        mass = impedance_defaults(kin).mass
-        imp = declare(self, ImpedanceParams, {"mass": mass}, on_change=self._on_impedance).value
+        imp = declare(self, ImpedanceParams, impedance_overrides(kin), on_change=self._on_impedance).value
         ilc = declare(self, IlcParams, on_change=lambda p: self.core.set_learning_params(p)).value
         safety = declare(self, SafetyParams, on_change=lambda p: self.core.set_safety_params(p)).value
-        sup = declare(self, SupervisorParams, on_change=self._on_supervisor).value
-        # the core learns only inside a trial (~/start_learning .. ~/stop_learning)
-        self.core = HybridSupervisor(imp, safety, ilc, lambda pose: kin.inverse(pose, valid_mask=True)[1],
-                                     SupervisorParams(learning=False, velocity_cutoff_hz=sup.velocity_cutoff_hz))
-        self._learning_wanted = sup.learning
+        sup = declare(self, SupervisorParams, on_change=lambda p: self.runtime.set_supervisor_params(p)).value
+        self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin)
+        self.core = self.runtime.core
         self._impedance = imp
-        self._desired: np.ndarray | None = None
-        self._current: tuple[np.ndarray, float] | None = None   # x_c and its receive time [s]
-        self._wrench: tuple[np.ndarray, float, float] | None = None  # reading, stamp, receive time [s]
-        self._last_step: float | None = None
-        self._status, self._level = "waiting for x_d and x_c", WARN
+        self._sync = StampSync(("desired", "current", "wrench"))
+        self._answer = LastAnswer()
         self._dropped = 0
         self._projected = ""
-        self._trial_started: float | None = None
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
         self._pub_fe = self.create_publisher(WrenchStamped, "~/force_error", qos.STATE_QOS)
@@ -108,10 +95,10 @@ class HybridSupervisorNode(Node):
                                  ("~/reset_collision", self._reset_collision)):
             self.create_service(Trigger, service, handler)
         self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft)
-        self._last_reference: tuple[np.ndarray, float] | None = None   # x_r and when it was published [s]
-        self._holding = False   # the last step was refused: _hold republishes the last x_r
+        self._held_at = -np.inf        # when the held x_r was last republished [s]
         self._impedance_published = -np.inf
-        self.create_timer(HOLD_PERIOD, self._hold)
+        if not self.lockstep:
+            self.create_timer(HOLD_PERIOD, self._hold)
         self.create_timer(1.0, self._publish_diagnostics)
 
     # --- parameters ---------------------------------------------------------------------------------------
@@ -132,11 +119,6 @@ class HybridSupervisorNode(Node):
         else:
             self._projected = ""
 
-    def _on_supervisor(self, sup: SupervisorParams) -> None:
-        self._learning_wanted = sup.learning
-        learning = sup.learning and self._trial_started is not None
-        self.core.params = SupervisorParams(learning=learning, velocity_cutoff_hz=sup.velocity_cutoff_hz)
-
     # --- inputs -------------------------------------------------------------------------------------------
     def _pose(self, msg: PoseStamped) -> np.ndarray | None:
         try:
@@ -150,14 +132,19 @@ class HybridSupervisorNode(Node):
         pose = self._pose(msg)
         if pose is None:
             return
-        self._desired = pose
-        if not self.core.admittance.selection.any():
-            self._step(stamp_to_seconds(msg.header.stamp))
+        if self.lockstep:
+            return self._arrived(msg.header.stamp, "desired", pose)
+        self.runtime.set_desired(pose)
+        if not self.runtime.force_axes:
+            self._step(msg.header.stamp, now_seconds(self))
 
     def _on_current(self, msg: PoseStamped) -> None:
         pose = self._pose(msg)
-        if pose is not None:
-            self._current = (pose, now_seconds(self))
+        if pose is None:
+            return
+        if self.lockstep:
+            return self._arrived(msg.header.stamp, "current", pose)
+        self.runtime.set_current(pose, now_seconds(self))
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         try:
@@ -166,72 +153,65 @@ class HybridSupervisorNode(Node):
             self._dropped += 1
             self.get_logger().warning(f"dropped an F/T reading: {err}", throttle_duration_sec=5.0)
             return
-        self._wrench = (wrench, stamp_to_seconds(msg.header.stamp), now_seconds(self))
-        if self.core.admittance.selection.any():
-            self._step(self._wrench[1])
+        if self.lockstep:
+            return self._arrived(msg.header.stamp, "wrench", wrench)
+        self.runtime.set_wrench(wrench, now_seconds(self))
+        if self.runtime.force_axes:
+            self._step(msg.header.stamp, now_seconds(self))
+
+    def _arrived(self, stamp, name: str, value: np.ndarray) -> None:
+        """Lockstep: step once the tick's x_d, x_c (and, with a force axis, F/T reading) are in; every tick gets an
+        x_r (the held one when the step is refused); a re-sent tick gets the same answer again.
+        """
+        key = stamp_to_ns(stamp)
+        if name == "wrench" and not self.runtime.force_axes:
+            return   # position control only: the step does not wait for the F/T, so it never uses it
+        if (repeat := self._answer.repeat(key)) is not None:
+            self._pub_ref.publish(repeat[0])
+            return
+        self._sync.required = ("desired", "current", "wrench") if self.runtime.force_axes else ("desired", "current")
+        inputs = self._sync.put(name, key, value)
+        if inputs is None:
+            return
+        t = stamp_to_seconds(stamp)
+        self.runtime.set_desired(inputs["desired"])
+        self.runtime.set_current(inputs["current"], t)
+        if "wrench" in inputs:
+            self.runtime.set_wrench(inputs["wrench"], t)
+        x_r = self.runtime.step(t, t)
+        if x_r is None:
+            x_r = self.runtime.held_reference()
+        self._publish_reference(x_r, stamp, t)
 
     # --- the control step ---------------------------------------------------------------------------------
-    def _step(self, stamp: float) -> None:
-        if self._desired is None or self._current is None:
-            return
-        now = now_seconds(self)
-        timeout = self.node_params.input_timeout
-        prev, self._last_step = self._last_step, stamp
-        if prev is None or stamp <= prev:
-            self.core.shaper.reset()
-            dt = 0.005
-        else:
-            dt = stamp - prev
-        x_c, received = self._current
-        force_axes = bool(self.core.admittance.selection.any())
-        if now - received > timeout or (force_axes and self._wrench is not None and now - self._wrench[2] > timeout):
-            self._status, self._level = f"x_c or the F/T reading is older than {timeout} s: holding", ERROR
-            self._holding = True   # _hold republishes the last reference
-            return
-        if self._wrench is None:
-            wrench = np.zeros(6)   # used only when no axis is force-controlled (no force enters then)
-            if force_axes:
-                self._status, self._level = "no F/T reading yet: not commanding the force axes", WARN
-                return
-        else:
-            wrench = self._wrench[0]
-        try:
-            x_r = self.core.step(self._desired, x_c, wrench, dt)
-        except ValueError as err:
-            self._status, self._level = f"refused: {err}", ERROR
-            self._holding = True
-            return
-        st = self.core.state
-        if st.safety == "collision":
-            self._status, self._level = st.message, ERROR
-        else:
-            self._status, self._level = f"{st.safety}" + (f"; reference clipped ({st.clipped})" if st.clipped
-                                                          else ""), OK
-        # x_r is stamped with the time it is for (x_d's or the F/T reading's stamp), not with when it was computed:
-        # the kinematics node differentiates successive references over their stamps, and messages bunched by a
-        # stall would otherwise give it near-zero dt and huge rates (it did: bursts on the PyBullet helix)
-        stamp_msg = seconds_to_stamp(stamp)
-        self._pub_ref.publish(pose_to_msg(x_r, stamp_msg))
-        self._last_reference = (x_r, now)
-        self._holding = False
-        if force_axes:
-            self._pub_fe.publish(wrench_to_msg(st.force_error, stamp_msg, "task"))
+    def _step(self, stamp, now: float) -> None:
+        x_r = self.runtime.step(stamp_to_seconds(stamp), now)
+        if x_r is not None:
+            self._publish_reference(x_r, stamp, now)
+
+    def _publish_reference(self, x_r: np.ndarray, stamp, now: float) -> None:
+        """x_r stamped with the time it is for (x_d's or the F/T reading's stamp), not with when it was computed:
+        the kinematics node differentiates successive references over their stamps.
+        """
+        msg = pose_to_msg(x_r, stamp)
+        self._answer.store(stamp_to_ns(stamp), msg)
+        self._pub_ref.publish(msg)
+        if self.runtime.force_axes:
+            self._pub_fe.publish(wrench_to_msg(self.core.state.force_error, stamp, "task"))
             if now - self._impedance_published >= IMPEDANCE_PERIOD:
                 self._impedance_published = now
                 self._publish_impedance()
 
     def _hold(self) -> None:
-        """Hold: while steps are refused (stale inputs, a refused reference), republish the last x_r so the robot
-        stays where it is (the PIDs stop commanding a stale reference, and the arms would sink unpowered). A late
-        x_d alone is no reason: the PIDs extrapolate the last reference with its rate meanwhile.
+        """Wall clock: while steps are refused (stale inputs, a refused reference), republish the held x_r every
+        HOLD_PERIOD so the robot stays where it is (the PIDs stop commanding a stale reference, and the arms would
+        sink unpowered). A late x_d alone is no reason: the PIDs extrapolate the last reference meanwhile.
         """
-        if self._last_reference is None or not self._holding:
-            return
-        x_r, published = self._last_reference
+        held = self.runtime.held_reference()
         now = now_seconds(self)
-        if now - published >= HOLD_PERIOD:
-            self._pub_ref.publish(pose_to_msg(x_r, self.get_clock().now().to_msg()))
-            self._last_reference = (x_r, now)
+        if self.runtime.holding and held is not None and now - self._held_at >= HOLD_PERIOD:
+            self._pub_ref.publish(pose_to_msg(held, self.get_clock().now().to_msg()))
+            self._held_at = now
 
     def _publish_impedance(self) -> None:
         st = self.core.state
@@ -243,35 +223,15 @@ class HybridSupervisorNode(Node):
 
     # --- services -----------------------------------------------------------------------------------------
     def _start_learning(self, _request, response):
-        self._trial_started = now_seconds(self)
-        self.core.params = SupervisorParams(learning=self._learning_wanted,
-                                            velocity_cutoff_hz=self.core.params.velocity_cutoff_hz)
-        cleared = self.core.begin_trial()
-        response.success = True
-        response.message = (f"trial of iteration {self.core.learning.iteration} started"
-                            + ("" if cleared else " (in contact: the compliance offset is kept)")
-                            + ("" if self._learning_wanted else " (parameter learning is false: it will not learn)"))
+        response.success, response.message = True, self.runtime.start_trial(now_seconds(self))
         return response
 
     def _stop_learning(self, _request, response):
-        if self._trial_started is None:
-            response.success, response.message = False, "no trial running: call ~/start_learning first"
-            return response
-        self.core.trial_duration = now_seconds(self) - self._trial_started
-        log = self.core.end_trial(restart=False)   # the robot goes on from where it is
-        self._trial_started = None
-        self.core.params = SupervisorParams(learning=False, velocity_cutoff_hz=self.core.params.velocity_cutoff_hz)
-        if log is None:
-            response.success, response.message = True, "trial ended; learning is off: nothing learnt"
-            return response
-        values = {"iteration": log.iteration, "damping": log.damping[2], "stiffness": log.stiffness[2],
-                  "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
-                  "peak_force": log.peak_force[2], "final_force": log.final_force[2],
-                  "position_error": log.position_error[2], "contact_samples": log.contact,
-                  "notes": "; ".join(log.notes)}
-        self._pub_iter.publish(diagnostic_array(self, OK, f"iteration {log.iteration}", values))
-        response.success = True
-        response.message = ", ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in values.items())
+        result = self.runtime.stop_trial(now_seconds(self))
+        if result.values is not None:
+            self._pub_iter.publish(diagnostic_array(self, OK, f"iteration {result.values['iteration']}",
+                                                    result.values))
+        response.success, response.message = result.success, result.message
         return response
 
     def _reset_learning(self, _request, response):
@@ -317,9 +277,9 @@ class HybridSupervisorNode(Node):
 
     def _publish_diagnostics(self) -> None:
         st = self.core.state
-        message = self._status + (f"; {self._projected}" if self._projected else "")
-        self._pub_diag.publish(diagnostic_array(self, self._level, message, {
-            "safety": st.safety, "iteration": st.iteration, "learning_trial": self._trial_started is not None,
+        message = self.runtime.status + (f"; {self._projected}" if self._projected else "")
+        self._pub_diag.publish(diagnostic_array(self, bytes([self.runtime.level]), message, {
+            "safety": st.safety, "iteration": st.iteration, "learning_trial": self.runtime.trial_started is not None,
             "damping": np.round(st.damping, 4).tolist(), "stiffness": np.round(st.stiffness, 4).tolist(),
             "zeta": np.round(np.minimum(st.zeta, 1e12), 3).tolist(),
             "force_error": np.round(st.force_error, 4).tolist(),

@@ -47,7 +47,7 @@ def run_helix_graph(mode: str, gains: list[PidParams], loop: LoopParams, experim
     duration = Helix(np.zeros(6), helix).duration
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            with Launcher(override(load_graph("sim"), Path(tmp), params), echo=lambda line: None):
+            with Launcher(override(load_graph("sim", {"clock": "wall"}), Path(tmp), params), echo=lambda line: None):
                 if not probe.wait_for(names.POSE_DESIRED, 1, timeout=timeout):
                     raise RuntimeError("the sim graph's trajectory did not start")
                 time.sleep(start_delay + duration + 0.5)

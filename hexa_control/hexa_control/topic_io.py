@@ -12,11 +12,10 @@ from __future__ import annotations
 import numpy as np
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.cli._ros import RosSession
-from hexa_msgs_py.convert import MessageError, msg_to_joints, stamp_to_seconds
+from hexa_msgs_py.convert import MessageError, command_to_msg, msg_to_joints, stamp_to_seconds
 
 from .sysid import Sweep
 
@@ -37,7 +36,7 @@ class TopicMotorIO:
         self.applied: dict[float, np.ndarray] = {}  # stamp [s] -> voltages held over the period ending then [V]
         self._span = []                             # stamps read since begin()
         node = session.node
-        self._pubs = [node.create_publisher(Float64, names.motor_command(i + 1), qos.COMMAND_QOS) for i in range(6)]
+        self._pubs = [node.create_publisher(JointState, names.motor_command(i + 1), qos.COMMAND_QOS) for i in range(6)]
         # deep queues: when this process is late, the log must still get every message
         deep = QoSProfile(history=qos.STATE_QOS.history, depth=1000, reliability=qos.STATE_QOS.reliability,
                           durability=qos.STATE_QOS.durability)
@@ -95,5 +94,6 @@ class TopicMotorIO:
                      angle=np.array([self.states[t][motor] for t in stamps[:-1]]))
 
     def apply(self, voltage: np.ndarray) -> None:
-        for pub, v in zip(self._pubs, np.asarray(voltage, dtype=float), strict=True):
-            pub.publish(Float64(data=float(v)))
+        stamp = self.session.node.get_clock().now().to_msg()
+        for pub, joint, v in zip(self._pubs, names.JOINT_NAMES, np.asarray(voltage, dtype=float), strict=True):
+            pub.publish(command_to_msg(joint, float(v), stamp))

@@ -11,7 +11,7 @@ import numpy as np
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py.spec import spec
 
-__all__ = ["HelixParams", "Helix", "PointToPoint", "validate"]
+__all__ = ["HelixParams", "Helix", "PointToPoint", "Schedule", "TrajectoryParams", "validate"]
 
 
 def _smooth_progress(t: np.ndarray, duration: float, ramp: float) -> tuple[np.ndarray, np.ndarray]:
@@ -94,6 +94,62 @@ class PointToPoint:
         dshape = (30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4) / self.segment_time
         delta = self.points[seg + 1] - self.points[seg]
         return self.points[seg] + shape[:, None] * delta, dshape[:, None] * delta
+
+
+class Schedule:
+    """A path played in time: it starts ``start_delay`` [s] after :meth:`start` (holding its start pose until then)
+    and afterwards holds its end pose, or starts over with ``loop``.
+    """
+
+    def __init__(self, path, start_delay: float, loop: bool = False) -> None:
+        if loop:
+            start, end = path.sample([0.0, path.duration])[0]
+            if not np.allclose(start, end, atol=1e-9):
+                raise ValueError(f"loop needs a path that ends where it starts; it ends at {end.round(4).tolist()}")
+        self.path, self.start_delay, self.loop = path, start_delay, loop
+        self.t0: float | None = None
+
+    def start(self, t: float) -> None:
+        """The path starts moving at ``t`` + start_delay [s]."""
+        self.t0 = t + self.start_delay
+
+    def elapsed(self, t: float) -> float:
+        """Time on the path at ``t`` [s]: negative before it moves (and -start_delay before :meth:`start`)."""
+        if self.t0 is None:
+            return -self.start_delay
+        e = t - self.t0
+        return e % self.path.duration if self.loop and e > 0 else e
+
+    def pose(self, t: float) -> np.ndarray:
+        """x_d (6,) [m, rad] at ``t`` [s]."""
+        return self.path.sample(self.elapsed(t))[0][0]
+
+
+@dataclass(frozen=True)
+class TrajectoryParams:
+    mode: str = spec("helix", "trajectory kind", choices=("helix", "point_to_point"), read_only=True)
+    rate_hz: float = spec(100.0, "publishing rate with clock: wall [Hz] (lockstep: every tick)", low=1.0,
+                          high=2000.0, read_only=True)
+    start_delay: float = spec(0.5, "hold the start pose this long before moving [s]", low=0.0, high=60.0,
+                              read_only=True)
+    ready_topic: str = spec("/joint_reference", "start only when this topic has ready_subscribers subscribers",
+                            read_only=True)
+    ready_subscribers: int = spec(6, "subscribers of ready_topic that mean the graph is up (the six PIDs)",
+                                  low=0, high=100, read_only=True)
+    loop: bool = spec(False, "start over at the end", read_only=True)
+    waypoints: tuple = spec((0.0,), "point_to_point: poses [x, y, z, alpha, beta, gamma] ... in m and rad",
+                            read_only=True)
+    segment_time: float = spec(2.0, "point_to_point: time per move [s]", low=0.05, high=600.0, read_only=True)
+
+    def schedule(self, helix: HelixParams, kinematics: HexaKinematics) -> "Schedule":
+        """The path of ``mode`` from the home pose, played with the start delay and loop; ValueError when it leaves
+        the workspace or a loop does not end where it starts.
+        """
+        home = kinematics.geometry.home_pose
+        path = Helix(home, helix) if self.mode == "helix" else PointToPoint(home, self.waypoints, self.segment_time)
+        schedule = Schedule(path, self.start_delay, self.loop)
+        validate(path, kinematics)
+        return schedule
 
 
 def validate(trajectory, kin: HexaKinematics, step: float = 0.01) -> None:

@@ -30,12 +30,12 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64, Header
+from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 
 from hexa_description import load_motors
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import joints_to_msg, seconds_to_stamp
+from hexa_msgs_py.convert import MessageError, joints_to_msg, msg_to_command, seconds_to_stamp
 from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
@@ -104,7 +104,7 @@ class BridgeNode(LifecycleNode):
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         self._pub_voltage = self.create_publisher(JointState, names.BRIDGE_VOLTAGE, qos.STATE_QOS)
         for i in range(1, 7):
-            self.create_subscription(Float64, names.motor_command(i), lambda m, k=i - 1: self._on_command(k, m),
+            self.create_subscription(JointState, names.motor_command(i), lambda m, k=i - 1: self._on_command(k, m),
                                      qos.COMMAND_QOS)
         self.create_service(Trigger, "~/estop", self._estop)
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)
@@ -214,13 +214,15 @@ class BridgeNode(LifecycleNode):
         self._next_attempt = now_seconds(self) + self._backoff
 
     # --- the loop -----------------------------------------------------------------------------------------
-    def _on_command(self, index: int, msg: Float64) -> None:
-        if not math.isfinite(msg.data):
+    def _on_command(self, index: int, msg: JointState) -> None:
+        try:
+            voltage = msg_to_command(msg, names.JOINT_NAMES[index])
+        except MessageError:
             self._dropped += 1
             return
         with self._lock:
             now = now_seconds(self)
-            self._commands[index] = (float(msg.data), now)
+            self._commands[index] = (voltage, now)
             if not self._updated:
                 self._batch_started = now
             self._updated.add(index)

@@ -1,24 +1,34 @@
-"""``hexa_kinematics``: IK of /plate/pose_reference -> /joint_reference, FK of /joint_states -> /plate/pose.
+"""``hexa_kinematics``: IK of /plate/pose_reference -> /joint_reference, FK of /joint_states -> /plate/pose
+(hexa_kinematics.kinematics_step: the rate of the joint reference, the hold on a refused reference, the FK warm
+start).
 
 An unreachable or singular reference is refused (throttled warning, diagnostics) and the last valid joint
 reference is published again with zero velocity, so the motors hold. A non-finite message is dropped and
-counted. The joint reference velocity is the finite difference of successive IK solutions over their stamps
-(empty until two references have been solved).
+counted. Each answer carries its input's stamp; an input stamp seen again (a re-sent lockstep tick) gets the
+same answer again.
 """
 from __future__ import annotations
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import MessageError, joints_to_msg, msg_to_joints, msg_to_pose, pose_to_msg, stamp_to_seconds
-from hexa_msgs_py.node import OK, WARN, diagnostic_array, run
+from hexa_msgs_py.convert import (
+    MessageError,
+    joints_to_msg,
+    msg_to_joints,
+    msg_to_pose,
+    pose_to_msg,
+    stamp_to_ns,
+    stamp_to_seconds,
+)
+from hexa_msgs_py.lockstep import LastAnswer
+from hexa_msgs_py.node import OK, WARN, declare_clock, diagnostic_array, run
 
-from .errors import ForwardKinematicsError, WorkspaceError
-from .kinematics import HexaKinematics
+from .errors import ForwardKinematicsError
+from .kinematics_step import KinematicsStep
 
 __all__ = ["KinematicsNode", "main"]
 
@@ -26,13 +36,10 @@ __all__ = ["KinematicsNode", "main"]
 class KinematicsNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_kinematics", **kwargs)
-        self.kin = HexaKinematics()
-        self.kin.forward(self.kin.inverse(self.kin.geometry.home_pose))  # load the network, compile kernels
-        self._theta_ref: np.ndarray | None = None
-        self._ref_time: float | None = None
-        self._pose: np.ndarray | None = None
-        self.counts = {"refused_references": 0, "dropped_messages": 0, "fk_failures": 0}
-        self._last_refusal = ""
+        declare_clock(self)
+        self.core = KinematicsStep()
+        self._dropped = 0
+        self._ik_answer, self._fk_answer = LastAnswer(), LastAnswer()
         self._pub_ref = self.create_publisher(JointState, names.JOINT_REFERENCE, qos.STATE_QOS)
         self._pub_pose = self.create_publisher(PoseStamped, names.PLATE_POSE, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
@@ -40,51 +47,52 @@ class KinematicsNode(Node):
         self.create_subscription(JointState, names.JOINT_STATES, self._on_joint_states, qos.STATE_QOS)
         self.create_timer(1.0, self._publish_diagnostics)
 
+    def _drop(self, what: str, err: MessageError) -> None:
+        self._dropped += 1
+        self.get_logger().warn(f"dropped {what}: {err}", throttle_duration_sec=1.0)
+
     def _on_reference(self, msg: PoseStamped) -> None:
+        stamp = stamp_to_ns(msg.header.stamp)
+        if (repeat := self._ik_answer.repeat(stamp)) is not None:
+            self._pub_ref.publish(*repeat)
+            return
         try:
             pose = msg_to_pose(msg)
         except MessageError as err:
-            self.counts["dropped_messages"] += 1
-            self.get_logger().warn(f"dropped pose reference: {err}", throttle_duration_sec=1.0)
-            return
-        t = stamp_to_seconds(msg.header.stamp)
-        try:
-            theta = self.kin.inverse(pose)
-        except WorkspaceError as err:
-            self.counts["refused_references"] += 1
-            self._last_refusal = str(err)
-            self.get_logger().warn(f"refused reference, holding the last valid one: {err}",
+            return self._drop("pose reference", err)
+        ref = self.core.reference(pose, stamp_to_seconds(msg.header.stamp))
+        if ref is None or ref.refusal:
+            self.get_logger().warn(f"refused reference, holding the last valid one: {self.core.last_refusal}",
                                    throttle_duration_sec=1.0)
-            if self._theta_ref is not None:
-                self._pub_ref.publish(joints_to_msg(self._theta_ref, msg.header.stamp, velocity=np.zeros(6)))
-            return
-        self._last_refusal = ""
-        velocity = None
-        if self._theta_ref is not None and self._ref_time is not None and t > self._ref_time:
-            velocity = (theta - self._theta_ref) / (t - self._ref_time)
-        self._theta_ref, self._ref_time = theta, t
-        self._pub_ref.publish(joints_to_msg(theta, msg.header.stamp, velocity=velocity))
+            if ref is None:
+                return
+        out = joints_to_msg(ref.position, msg.header.stamp, velocity=ref.velocity)
+        self._ik_answer.store(stamp, out)
+        self._pub_ref.publish(out)
 
     def _on_joint_states(self, msg: JointState) -> None:
+        stamp = stamp_to_ns(msg.header.stamp)
+        if (repeat := self._fk_answer.repeat(stamp)) is not None:
+            self._pub_pose.publish(*repeat)
+            return
         try:
             theta, _ = msg_to_joints(msg)
         except MessageError as err:
-            self.counts["dropped_messages"] += 1
-            self.get_logger().warn(f"dropped joint state: {err}", throttle_duration_sec=1.0)
-            return
+            return self._drop("joint state", err)
         try:
-            self._pose = self.kin.forward(theta, guess=self._pose)
+            pose = self.core.current(theta)
         except ForwardKinematicsError as err:
-            self.counts["fk_failures"] += 1
-            self._pose = None
             self.get_logger().warn(str(err), throttle_duration_sec=1.0)
             return
-        self._pub_pose.publish(pose_to_msg(self._pose, msg.header.stamp))
+        out = pose_to_msg(pose, msg.header.stamp)
+        self._fk_answer.store(stamp, out)
+        self._pub_pose.publish(out)
 
     def _publish_diagnostics(self) -> None:
         # WARN while the last reference was refused; the counters keep the history
-        self._pub_diag.publish(diagnostic_array(
-            self, WARN if self._last_refusal else OK, self._last_refusal or "running", self.counts))
+        refusal = self.core.last_refusal
+        self._pub_diag.publish(diagnostic_array(self, WARN if refusal else OK, refusal or "running",
+                                                self.core.counts | {"dropped_messages": self._dropped}))
 
 
 def main(args: list[str] | None = None) -> None:

@@ -17,7 +17,7 @@ from .names import BASE_FRAME, FT_FRAME, JOINT_NAMES
 
 __all__ = ["MessageError", "pose_to_msg", "msg_to_pose", "joints_to_msg", "msg_to_joints", "wrench_to_msg",
            "msg_to_wrench", "vector_to_msg", "msg_to_vector", "euler_to_quaternion", "quaternion_to_euler",
-           "stamp_to_seconds", "seconds_to_stamp"]
+           "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns", "ns_to_stamp", "command_to_msg", "msg_to_command"]
 
 
 class MessageError(ValueError):
@@ -31,6 +31,15 @@ def seconds_to_stamp(t: float) -> Time:
 
 def stamp_to_seconds(stamp: Time) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
+
+
+def stamp_to_ns(stamp: Time) -> int:
+    """A stamp as whole nanoseconds: the exact key by which lockstep nodes match inputs of the same tick."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def ns_to_stamp(ns: int) -> Time:
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 def euler_to_quaternion(alpha: float, beta: float, gamma: float) -> tuple[float, float, float, float]:
@@ -111,6 +120,27 @@ def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES) -> tuple[
     elif len(msg.velocity):
         raise MessageError(f"joint state has {len(msg.name)} names but {len(msg.velocity)} velocities")
     return pos, vel
+
+
+def command_to_msg(joint: str, voltage: float, stamp: Time) -> JointState:
+    """A motor command (/motor_<i>/command): a JointState naming the one joint, effort = armature voltage [V],
+    stamped with the measurement it answers (a lockstep plant steps when every motor answered its tick).
+    """
+    if not math.isfinite(voltage):
+        raise MessageError(f"motor command must be a finite voltage, got {voltage}")
+    msg = JointState(name=[joint], effort=[float(voltage)])
+    msg.header.stamp = stamp
+    return msg
+
+
+def msg_to_command(msg: JointState, joint: str) -> float:
+    """The voltage [V] a command message gives ``joint``; MessageError when it names another joint, has no single
+    effort or a non-finite one.
+    """
+    if list(msg.name) != [joint] or len(msg.effort) != 1:
+        raise MessageError(f"a command for {joint} names exactly [{joint!r}] with one effort [V], got names "
+                           f"{list(msg.name)} and {len(msg.effort)} efforts")
+    return float(_finite(msg.effort, "motor command")[0])
 
 
 def wrench_to_msg(wrench, stamp: Time, frame_id: str = FT_FRAME) -> WrenchStamped:

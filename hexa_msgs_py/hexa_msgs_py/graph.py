@@ -26,7 +26,7 @@ from pathlib import Path
 import yaml
 
 __all__ = ["NodeEntry", "Graph", "GraphError", "load_graph", "find_graph", "resolve_entry_point", "override",
-           "dump_graph", "PACKAGES"]
+           "dump_graph", "node_parameters", "PACKAGES"]
 
 PACKAGES = ("hexa_sim", "hexa_kinematics", "hexa_control", "hexa_hw_bridge", "hexa_msgs_py", "hexa_description")
 
@@ -173,6 +173,17 @@ def override(graph: Graph, directory: Path, parameters: dict[str, dict], drop: t
     path = Path(directory) / f"{graph.path.stem}_params.yaml"
     path.write_text(yaml.safe_dump(params))
     return dataclasses.replace(graph, params_file=path, nodes=tuple(n for n in graph.nodes if n.name not in drop))
+
+
+def node_parameters(graph: Graph, name: str) -> dict:
+    """The parameters node ``name`` of ``graph`` starts with: its params file entry, then the graph's own
+    (``-p``, which take precedence), as the node would declare them.
+    """
+    entry = next((n for n in graph.nodes if n.name == name), None)
+    if entry is None:
+        raise GraphError(f"{graph.path.name}: no node {name!r}; it has {[n.name for n in graph.nodes]}")
+    params = yaml.safe_load(graph.params_file.read_text()) if graph.params_file else {}
+    return dict((params or {}).get(name, {}).get("ros__parameters", {})) | dict(entry.parameters)
 
 
 def dump_graph(graph: Graph, path: Path) -> Path:

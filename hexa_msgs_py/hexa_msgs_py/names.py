@@ -33,7 +33,9 @@ FT_FRAME = "ft_sensor"
 
 
 def motor_command(i: int) -> str:
-    """``/motor_<i>/command``: std_msgs/Float64 armature voltage [V] for motor i (1-based)."""
+    """``/motor_<i>/command``: sensor_msgs/JointState (one name, effort = armature voltage [V], stamped with the
+    measurement it answers) for motor i (1-based).
+    """
     if not 1 <= i <= N_MOTORS:
         raise ValueError(f"motor index must be in 1..{N_MOTORS}, got {i}")
     return f"/motor_{i}/command"

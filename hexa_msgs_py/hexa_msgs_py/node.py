@@ -7,11 +7,15 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from . import stop
+from .lockstep import ClockParams
+from .params import declare
 
-__all__ = ["run", "spin_until_signal", "make_executor", "diagnostic_array", "now_seconds", "OK", "WARN", "ERROR"]
+__all__ = ["declare_clock", "run", "spin_until_signal", "make_executor", "diagnostic_array", "now_seconds", "OK",
+           "WARN", "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
@@ -65,6 +69,16 @@ def run(factory: Callable[..., Node], args: list[str] | None = None) -> None:
         rclpy.try_shutdown()
         return
     spin_until_signal([node])
+
+
+def declare_clock(node: Node, sim_time: bool = True) -> bool:
+    """Declare ``clock`` (:class:`~hexa_msgs_py.lockstep.ClockParams`); True in lockstep, where the node then runs
+    on simulated time (``use_sim_time``, unless ``sim_time`` is False: the plant, which publishes /clock).
+    """
+    lockstep = declare(node, ClockParams).value.clock == "lockstep"
+    if lockstep and sim_time:
+        node.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+    return lockstep
 
 
 def now_seconds(node: Node) -> float:

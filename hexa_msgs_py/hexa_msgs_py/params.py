@@ -8,7 +8,7 @@ from typing import Any
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 
-from .spec import coerce, specs
+from .spec import coerce, from_values, specs
 
 __all__ = ["declare", "ParameterBinding"]
 
@@ -18,6 +18,8 @@ def _descriptor(name: str, meta: dict) -> ParameterDescriptor:
     if meta["choices"] is not None:
         desc.additional_constraints = f"one of {list(meta['choices'])}"
     low, high = meta["low"], meta["high"]
+    if meta["type"] is float:
+        desc.dynamic_typing = True   # an integer (`-p rate:=0`, as ros2 launch arguments give) is taken as a float
     if meta["type"] is float and low is not None and high is not None:
         desc.floating_point_range = [FloatingPointRange(from_value=float(low), to_value=float(high), step=0.0)]
     elif meta["type"] is int and low is not None and high is not None:
@@ -40,18 +42,16 @@ class ParameterBinding:
                  on_change: Callable[[Any], None] | None = None) -> None:
         self._cls = cls
         self._on_change = on_change
-        metas = specs(cls)
-        values = {}
-        for name, meta in metas.items():
+        declared = {}
+        for name, meta in specs(cls).items():
             default = (defaults or {}).get(name, meta["default"])
             if isinstance(default, tuple):
                 default = list(default)
-            param = node.declare_parameter(name, default, _descriptor(name, meta))
-            value, reason = coerce(cls, name, param.value)
-            if reason is not None:
-                raise ValueError(f"{node.get_name()}: {reason}")
-            values[name] = value
-        self.value = cls(**values)
+            declared[name] = node.declare_parameter(name, default, _descriptor(name, meta)).value
+        try:
+            self.value = from_values(cls, declared)
+        except ValueError as err:
+            raise ValueError(f"{node.get_name()}: {err}") from err
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._post_set)
 

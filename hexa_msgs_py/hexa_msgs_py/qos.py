@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ["STATE_QOS", "COMMAND_QOS", "DIAGNOSTICS_QOS", "CLOCK_QOS"]
+__all__ = ["STATE_QOS", "COMMAND_QOS", "DIAGNOSTICS_QOS", "CLOCK_QOS", "LOCKSTEP_CLOCK_QOS"]
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
@@ -17,3 +17,7 @@ DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliabil
                              durability=DurabilityPolicy.VOLATILE)
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
+# In lockstep /clock is offered reliable (every tick matters to a node that answers ticks; a reliable offer also
+# serves rclpy's own best-effort /clock subscription of use_sim_time)
+LOCKSTEP_CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                                durability=DurabilityPolicy.VOLATILE)

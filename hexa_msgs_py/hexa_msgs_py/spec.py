@@ -17,7 +17,7 @@ import dataclasses
 import math
 from typing import Any
 
-__all__ = ["spec", "specs", "check", "coerce"]
+__all__ = ["spec", "specs", "check", "coerce", "from_values"]
 
 
 def spec(default: Any, description: str, *, low: float | None = None, high: float | None = None,
@@ -69,3 +69,18 @@ def coerce(cls, name: str, value: Any) -> tuple[Any, str | None]:
     if meta["choices"] is not None and value not in meta["choices"]:
         return None, f"{name} = {value!r} is not one of {list(meta['choices'])} ({meta['description']})"
     return value, None
+
+
+def from_values(cls, values: dict[str, Any] | None = None, defaults: dict[str, Any] | None = None):
+    """An instance of ``cls`` from parameter ``values`` (e.g. a graph's params file entry), falling back to
+    ``defaults`` and then to the fields' own defaults, each value checked as a set request would be (ValueError
+    with the reason). Keys that are no field of ``cls`` are ignored (a node declares several parameter sets).
+    """
+    fields = {}
+    for name, meta in specs(cls).items():
+        value = (values or {}).get(name, (defaults or {}).get(name, meta["default"]))
+        value, reason = coerce(cls, name, value)
+        if reason is not None:
+            raise ValueError(reason)
+        fields[name] = value
+    return cls(**fields)

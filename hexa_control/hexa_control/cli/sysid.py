@@ -16,17 +16,16 @@ from pathlib import Path
 
 
 def read_bag(path: Path, motors: list[int]):
-    """[(motor, Sweep)] from a bag: /joint_states positions and /motor_<i>/command (Float64, unstamped), both at
+    """[(motor, Sweep)] from a bag: /joint_states positions and /motor_<i>/command (their effort [V]), both at
     the bag's receive times (one clock: header stamps may be simulated or the robot's own time).
     """
     import numpy as np
     from rclpy.serialization import deserialize_message
     from rosbags.rosbag2 import Reader
     from sensor_msgs.msg import JointState
-    from std_msgs.msg import Float64
 
     from hexa_msgs_py import names
-    from hexa_msgs_py.convert import msg_to_joints
+    from hexa_msgs_py.convert import msg_to_command, msg_to_joints
 
     from ..sysid import sweep_from_log
 
@@ -38,7 +37,9 @@ def read_bag(path: Path, motors: list[int]):
                 msg = deserialize_message(raw, JointState)
                 states.append((stamp * 1e-9, msg_to_joints(msg)[0]))
             elif conn.topic in topics:
-                commands[topics[conn.topic]].append((stamp * 1e-9, deserialize_message(raw, Float64).data))
+                i = topics[conn.topic]
+                commands[i].append((stamp * 1e-9, msg_to_command(deserialize_message(raw, JointState),
+                                                                 names.JOINT_NAMES[i])))
     if not states:
         raise ValueError(f"{path} holds no {names.JOINT_STATES}")
     t_state = np.array([t for t, _ in states])

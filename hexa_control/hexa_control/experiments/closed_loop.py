@@ -1,0 +1,149 @@
+"""The lockstep sim graph in one process: the nodes' own core classes on the graph's schedule (no DDS).
+
+:class:`ClosedLoop` is built from a graph (``hexa_msgs_py.graph``: the same params file and overrides a launch
+uses) and runs, tick by tick, what the lockstep graph runs (see hexa_msgs_py.lockstep):
+
+1. the plant's tick k: /joint_states (encoders, rotor velocities) and the F/T reading, stamped t_k = k / rate;
+2. the trajectory's x_d(t_k) (its Schedule starts at the first tick);
+3. the kinematics' FK of the encoders: x_c;
+4. the supervisor's step on x_d, x_c (and the F/T reading with a force axis), or its held reference;
+5. the kinematics' IK of x_r: theta_r and its rate;
+6. each motor's controller on its encoder and theta_r;
+7. the plant holds the six voltages for one tick.
+
+Every value passes through the message conversion it gets on the wire (hexa_msgs_py.convert: poses through a
+unit quaternion, stamps through whole nanoseconds), so a graph run and this loop compute on identical numbers.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hexa_description import load_motors
+from hexa_kinematics import HexaKinematics
+from hexa_kinematics.kinematics_step import KinematicsStep
+from hexa_msgs_py import names
+from hexa_msgs_py.convert import (
+    joints_to_msg,
+    msg_to_joints,
+    msg_to_pose,
+    msg_to_wrench,
+    ns_to_stamp,
+    pose_to_msg,
+    stamp_to_seconds,
+    wrench_to_msg,
+)
+from hexa_msgs_py.graph import Graph, node_parameters
+from hexa_msgs_py.spec import from_values
+from hexa_sim.plant import HexaPlant
+from hexa_sim.plant_params import PlantParams
+
+from ..motor_controller import MotorController
+from ..supervisor_runtime import SupervisorRuntime
+from ..trajectory import HelixParams, TrajectoryParams
+
+__all__ = ["Trace", "ClosedLoop"]
+
+PLANT, KINEMATICS, SUPERVISOR, TRAJECTORY = "hexa_plant", "hexa_kinematics", "hexa_supervisor", "hexa_trajectory"
+
+
+@dataclass
+class Trace:
+    """Per tick (N,): stamps [ns]; the joint states (encoder angles, rotor velocities) and the voltages held over
+    the tick that ends at each stamp (N, 6); x_d, x_c, x_r (N, 6); theta_r (N, 6); the F/T reading (N, 6, NaN
+    without a sensor) and the true contact force (N, 3, NaN without contact model).
+    """
+
+    stamp: list = field(default_factory=list)
+    position: list = field(default_factory=list)
+    velocity: list = field(default_factory=list)
+    applied: list = field(default_factory=list)
+    desired: list = field(default_factory=list)
+    current: list = field(default_factory=list)
+    reference: list = field(default_factory=list)
+    joint_reference: list = field(default_factory=list)
+    wrench: list = field(default_factory=list)
+    true_force: list = field(default_factory=list)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(v) for k, v in vars(self).items()}
+
+
+class ClosedLoop:
+    """The sim graph ``graph`` (every node of sim.yaml, clock lockstep) in one loop; :meth:`run` advances it."""
+
+    def __init__(self, graph: Graph) -> None:
+        motors = load_motors()
+        kin = HexaKinematics()
+        plant = from_values(PlantParams, node_parameters(graph, PLANT))
+        self.plant = plant.make_plant(motors)
+        self.steps = plant.steps_per_tick
+        self.period_ns = int(round(1e9 / plant.publish_rate_hz))
+        self.kinematics = KinematicsStep(kin)
+        traj = node_parameters(graph, TRAJECTORY)
+        self.schedule = from_values(TrajectoryParams, traj).schedule(from_values(HelixParams, traj), kin)
+        self.supervisor = SupervisorRuntime.from_values(node_parameters(graph, SUPERVISOR), kin)
+        self.motors = [MotorController.from_values(node_parameters(graph, f"motor_{i}_pid"), motors)
+                       for i in range(1, 7)]
+        self.tick = 0
+        self.applied = np.zeros(6)
+        self.trace = Trace()
+
+    @property
+    def multibody(self) -> bool:
+        return isinstance(self.plant, HexaPlant)
+
+    def run(self, seconds: float) -> Trace:
+        """Advance ``seconds`` of simulated time (whole ticks); returns the trace since construction."""
+        for _ in range(int(round(seconds * 1e9 / self.period_ns))):
+            self.step()
+        return self.trace
+
+    def step(self) -> None:
+        """One tick: publish the plant's state, answer it through the chain, hold the commands."""
+        stamp = ns_to_stamp(self.tick * self.period_ns)
+        t = stamp_to_seconds(stamp)
+        plant, tr = self.plant, self.trace
+        theta, velocity = msg_to_joints(joints_to_msg(plant.encoder(), stamp, velocity=plant.rotor_velocity))
+        wrench = np.full(6, np.nan)
+        if self.multibody:
+            wrench = msg_to_wrench(wrench_to_msg(plant.ft_reading(), stamp))
+        if self.schedule.t0 is None:
+            self.schedule.start(t)
+        x_d = msg_to_pose(pose_to_msg(self.schedule.pose(t), stamp))
+        x_c = msg_to_pose(pose_to_msg(self.kinematics.current(theta), stamp))
+        sup = self.supervisor
+        sup.set_desired(x_d)
+        sup.set_current(x_c, t)
+        if sup.force_axes:
+            sup.set_wrench(wrench, t)
+        x_r = sup.step(t, t)
+        if x_r is None:
+            x_r = sup.held_reference()
+        x_r = msg_to_pose(pose_to_msg(x_r, stamp))
+        ref = self.kinematics.reference(x_r, t)
+        if ref is None:
+            raise RuntimeError(f"tick {self.tick}: the first reference is refused ({self.kinematics.last_refusal}); "
+                               "the lockstep graph would wait for it for ever")
+        ref_pos, ref_vel = msg_to_joints(joints_to_msg(ref.position, stamp, velocity=ref.velocity))
+        voltage = np.empty(6)
+        for i, ctrl in enumerate(self.motors):
+            ctrl.set_reference(float(ref_pos[i]), 0.0 if ref_vel is None else float(ref_vel[i]), t, t)
+            v = ctrl.step(t, float(theta[i]), t)
+            if v is None:
+                raise RuntimeError(f"tick {self.tick}: {names.JOINT_NAMES[i]} does not command ({ctrl.status})")
+            voltage[i] = v
+        tr.stamp.append(self.tick * self.period_ns)
+        tr.position.append(theta)
+        tr.velocity.append(velocity)
+        tr.applied.append(self.applied)
+        tr.desired.append(x_d)
+        tr.current.append(x_c)
+        tr.reference.append(x_r)
+        tr.joint_reference.append(ref_pos)
+        tr.wrench.append(wrench)
+        tr.true_force.append(plant.contact_force() if self.multibody else np.full(3, np.nan))
+        plant.step(voltage, self.steps)
+        self.applied = voltage
+        self.tick += 1

@@ -1,0 +1,126 @@
+"""One motor's control policy: what the motor PID node runs on each measurement, and the in-process runner too.
+
+Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measurement of angle theta at time t:
+
+* **hold at start**: until the first reference, the loop holds the first measured angle (``hold_at_start``), as
+  a controller holds its position on activation: unpowered, the arms sink, the gearbox friction being below
+  their load;
+* **rate gate**: at most one new command per 1/rate_hz of measurement time (20 % margin for stamp jitter); in
+  between, the last command holds;
+* **reference timeout**: no command when the reference was received more than ``reference_timeout`` ago (the
+  plant's or bridge's command timeout then applies 0 V); the loop restarts afresh when a reference comes back;
+* **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
+  velocity (at most ``reference_timeout`` ahead);
+* dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
+  starts the loop afresh.
+
+Times: ``t`` and the reference stamp are message stamps [s]; ``now`` is the receiving node's clock [s] (wall time,
+or simulated time in lockstep, where it equals the tick's stamp).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from hexa_description import Motors
+from hexa_msgs_py.spec import from_values, spec
+
+from .pid import PidParams
+from .position_loop import LoopParams, PositionLoop, encoder_defaults, extrapolate
+
+__all__ = ["HOLDING", "MotorSelection", "Reference", "MotorController"]
+
+HOLDING = "holding the start angle (no reference yet)"
+
+
+@dataclass(frozen=True)
+class MotorSelection:
+    motor_index: int = spec(1, "which motor this node controls (1..6)", low=1, high=6, read_only=True)
+    hold_at_start: bool = spec(True, "before the first reference, hold the first measured angle", read_only=True)
+    publish_state: bool = spec(False, "publish ~/state after each command (stamp of the measurement used, "
+                                      "position = reference [rad], velocity = its rate, effort = command [V])",
+                               read_only=True)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """theta_r [rad], theta_r' [rad/s], its stamp [s] and when it was received [s, node clock]."""
+
+    position: float
+    velocity: float
+    stamp: float
+    received: float
+
+
+class MotorController:
+    """``set_reference`` on each reference, ``step`` on each measurement; ``status`` says what it does."""
+
+    def __init__(self, pid: PidParams, loop: LoopParams, hold_at_start: bool = True) -> None:
+        self.loop = PositionLoop(pid, loop)
+        self.hold_at_start = hold_at_start
+        self.reference: Reference | None = None
+        self.command = 0.0                        # the last command [V]
+        self.commanded_at: float | None = None    # when it was computed [s, node clock]
+        self.status = "waiting for a reference"
+        self._start_angle: float | None = None
+        self._last_time: float | None = None      # stamp of the last measurement used [s]
+
+    @staticmethod
+    def pid_defaults(motors: Motors, index: int) -> dict:
+        """The PID's defaults for motor ``index`` (1-based): Table 2's gains, kff = a/c of Table 1, the supply's
+        voltage limit.
+        """
+        motor = motors.motors[index - 1]
+        return {"kp": motor.pid.kp, "ki": motor.pid.ki, "kd": motor.pid.kd, "kff": motor.model.a / motor.model.c,
+                "voltage_limit": motors.rated.voltage}
+
+    @staticmethod
+    def loop_defaults(motors: Motors) -> dict:
+        """The settle thresholds' defaults: half an encoder count."""
+        return encoder_defaults(motors.encoder_resolution)
+
+    @classmethod
+    def from_values(cls, values: dict, motors: Motors) -> "MotorController":
+        """The controller a motor PID node builds from its parameter ``values`` (a graph's params file entry)."""
+        selection = from_values(MotorSelection, values)
+        return cls(from_values(PidParams, values, cls.pid_defaults(motors, selection.motor_index)),
+                   from_values(LoopParams, values, cls.loop_defaults(motors)), selection.hold_at_start)
+
+    def set_reference(self, position: float, velocity: float, stamp: float, now: float) -> None:
+        self.reference = Reference(position, velocity, stamp, now)
+
+    def step(self, t: float, measurement: float, now: float) -> float | None:
+        """The voltage [V] to command for the measured angle [rad] stamped ``t``, or None: do not command (no
+        reference yet and no hold at start, or the reference timed out).
+        """
+        reference = self.reference
+        if reference is None:
+            if not self.hold_at_start:
+                return None
+            if self._start_angle is None:
+                self._start_angle = measurement
+            reference = Reference(self._start_angle, 0.0, t, now)
+        params = self.loop.pid.params
+        prev = self._last_time
+        if prev is not None and t <= prev:
+            prev = None
+        if prev is not None and t - prev < 0.8 / params.rate_hz:
+            return self.command
+        if now - reference.received > params.reference_timeout:
+            self.status = "reference timed out: not commanding"
+            self._last_time = None
+            return None
+        self._last_time = t
+        if prev is None:
+            self.loop.reset()
+            dt = 1.0 / params.rate_hz
+        else:
+            dt = t - prev
+        target = extrapolate(reference.position, reference.velocity, reference.stamp, t, params.reference_timeout)
+        self.command = self.loop.update(t, target, measurement, dt, reference.velocity)
+        self.status = "tracking" if self.reference is not None else HOLDING
+        self.commanded_at = now
+        return self.command
+
+    def silent_for(self, now: float) -> float:
+        """Seconds since the last command was computed (inf before the first)."""
+        return float("inf") if self.commanded_at is None else now - self.commanded_at

@@ -1,0 +1,177 @@
+"""The hybrid supervisor as a node runs it, and the in-process runner too (no ROS here): around
+:class:`~.hybrid.HybridSupervisor`, the latest inputs, their staleness, the hold, and the framing of learning trials.
+
+* A step needs x_d and x_c. With a force axis selected it also needs an F/T reading: without one yet it does not
+  command (never a made-up zero force). With no force axis an F/T reading is optional: the wrench is taken for
+  the collision monitor when there is one, else the step runs without force (none enters position control).
+* x_c or the reading older than ``input_timeout`` (received on the node's clock), or a step the core refuses,
+  starts a hold: the last x_r (x_c before the first) is what the robot should keep (:meth:`held_reference`).
+* dt is the difference of the step stamps; a stamp that does not advance restarts the reference shaping.
+* A learning trial runs from :meth:`start_trial` to :meth:`stop_trial`, which learns from it (eq. 31) when the
+  ``learning`` parameter is on.
+
+Levels are those of diagnostic_msgs/DiagnosticStatus: 0 OK, 1 WARN, 2 ERROR.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from hexa_kinematics import HexaKinematics
+from hexa_msgs_py import names
+from hexa_msgs_py.spec import from_values, spec
+
+from .hybrid import HybridSupervisor, SupervisorParams
+from .ilc import IlcParams
+from .impedance import ImpedanceParams, impedance_defaults
+from .safety import SafetyParams
+
+__all__ = ["OK", "WARN", "ERROR", "DEFAULT_DT", "SupervisorNodeParams", "TrialResult", "SupervisorRuntime",
+           "impedance_overrides"]
+
+OK, WARN, ERROR = 0, 1, 2
+DEFAULT_DT = 0.005   # [s] dt of the first step after a (re)start: the sim graph's control period
+
+
+@dataclass(frozen=True)
+class SupervisorNodeParams:
+    input_timeout: float = spec(0.2, "x_c or an F/T reading older than this [s]: hold the last reference",
+                                low=0.01, high=10.0)
+    ft_service: str = spec(names.ZERO_FT_SERVICE, "the plant's or bridge's tare service (std_srvs/Trigger)",
+                           read_only=True)
+
+
+def impedance_overrides(kinematics: HexaKinematics) -> dict:
+    """The impedance parameters' defaults that come from the robot: M_d, the plate's apparent mass."""
+    return {"mass": impedance_defaults(kinematics).mass}
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """What ending a trial gave: ``values`` of the iteration log (the z axis; None when nothing was learnt)."""
+
+    success: bool
+    message: str
+    values: dict | None = None
+
+
+class SupervisorRuntime:
+    def __init__(self, core: HybridSupervisor, input_timeout: float, learning: bool) -> None:
+        self.core = core
+        self.input_timeout = input_timeout
+        self.learning_wanted = learning
+        core.params = replace(core.params, learning=False)   # the core learns only inside a trial
+        self.desired: np.ndarray | None = None
+        self.current: tuple[np.ndarray, float] | None = None          # x_c and its receive time [s]
+        self.wrench: tuple[np.ndarray, float] | None = None           # reading and its receive time [s]
+        self.last_reference: np.ndarray | None = None
+        self.holding = False
+        self.status, self.level = "waiting for x_d and x_c", WARN
+        self.trial_started: float | None = None
+        self._last_step: float | None = None
+
+    @classmethod
+    def build(cls, impedance: ImpedanceParams, ilc: IlcParams, safety: SafetyParams, supervisor: SupervisorParams,
+              node: SupervisorNodeParams, kinematics: HexaKinematics) -> "SupervisorRuntime":
+        """The supervisor of these parameter sets, with the workspace check of ``kinematics``."""
+        core = HybridSupervisor(impedance, safety, ilc, lambda pose: kinematics.inverse(pose, valid_mask=True)[1],
+                                supervisor)
+        return cls(core, node.input_timeout, supervisor.learning)
+
+    @classmethod
+    def from_values(cls, values: dict, kinematics: HexaKinematics) -> "SupervisorRuntime":
+        """The supervisor the node builds from its parameter ``values`` (a graph's params file entry)."""
+        return cls.build(from_values(ImpedanceParams, values, impedance_overrides(kinematics)),
+                         from_values(IlcParams, values), from_values(SafetyParams, values),
+                         from_values(SupervisorParams, values), from_values(SupervisorNodeParams, values),
+                         kinematics)
+
+    @property
+    def force_axes(self) -> bool:
+        return bool(self.core.admittance.selection.any())
+
+    def set_desired(self, pose: np.ndarray) -> None:
+        self.desired = pose
+
+    def set_current(self, pose: np.ndarray, now: float) -> None:
+        self.current = (pose, now)
+
+    def set_wrench(self, wrench: np.ndarray, now: float) -> None:
+        self.wrench = (wrench, now)
+
+    def set_supervisor_params(self, params: SupervisorParams) -> None:
+        self.learning_wanted = params.learning
+        self.core.params = replace(params, learning=params.learning and self.trial_started is not None)
+
+    def _hold(self, status: str, level: int) -> None:
+        self.status, self.level, self.holding = status, level, True
+
+    def step(self, stamp: float, now: float) -> np.ndarray | None:
+        """x_r for the step stamped ``stamp`` [s], or None: no step (missing or stale inputs, refused: see
+        ``status``; :meth:`held_reference` is then what to keep).
+        """
+        if self.desired is None or self.current is None:
+            return None
+        prev, self._last_step = self._last_step, stamp
+        if prev is None or stamp <= prev:
+            self.core.shaper.reset()
+            dt = DEFAULT_DT
+        else:
+            dt = stamp - prev
+        x_c, received = self.current
+        timeout, force = self.input_timeout, self.force_axes
+        if now - received > timeout or (force and self.wrench is not None and now - self.wrench[1] > timeout):
+            self._hold(f"x_c or the F/T reading is older than {timeout} s: holding", ERROR)
+            return None
+        if self.wrench is None:
+            if force:
+                self.status, self.level = "no F/T reading yet: not commanding the force axes", WARN
+                return None
+            wrench = np.zeros(6)   # no axis is force-controlled: no force enters
+        else:
+            wrench = self.wrench[0]
+        try:
+            x_r = self.core.step(self.desired, x_c, wrench, dt)
+        except ValueError as err:
+            self._hold(f"refused: {err}", ERROR)
+            return None
+        st = self.core.state
+        if st.safety == "collision":
+            self.status, self.level = st.message, ERROR
+        else:
+            self.status, self.level = st.safety + (f"; reference clipped ({st.clipped})" if st.clipped else ""), OK
+        self.last_reference, self.holding = x_r, False
+        return x_r
+
+    def held_reference(self) -> np.ndarray | None:
+        """What the robot keeps while no step runs: the last x_r, or x_c before the first (None without x_c)."""
+        if self.last_reference is not None:
+            return self.last_reference
+        return None if self.current is None else self.current[0]
+
+    # --- learning trials ----------------------------------------------------------------------------------
+    def start_trial(self, now: float) -> str:
+        self.trial_started = now
+        self.core.params = replace(self.core.params, learning=self.learning_wanted)
+        cleared = self.core.begin_trial()
+        return (f"trial of iteration {self.core.learning.iteration} started"
+                + ("" if cleared else " (in contact: the compliance offset is kept)")
+                + ("" if self.learning_wanted else " (parameter learning is false: it will not learn)"))
+
+    def stop_trial(self, now: float) -> TrialResult:
+        if self.trial_started is None:
+            return TrialResult(False, "no trial running: call ~/start_learning first")
+        self.core.trial_duration = now - self.trial_started
+        log = self.core.end_trial(restart=False)   # the robot goes on from where it is
+        self.trial_started = None
+        self.core.params = replace(self.core.params, learning=False)
+        if log is None:
+            return TrialResult(True, "trial ended; learning is off: nothing learnt")
+        values = {"iteration": log.iteration, "damping": log.damping[2], "stiffness": log.stiffness[2],
+                  "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
+                  "peak_force": log.peak_force[2], "final_force": log.final_force[2],
+                  "position_error": log.position_error[2], "contact_samples": log.contact,
+                  "notes": "; ".join(log.notes)}
+        message = ", ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in values.items())
+        return TrialResult(True, message, values)
