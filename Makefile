@@ -38,6 +38,7 @@ bench: setup
 	$(PY) bench/bench_position.py
 	$(PY) bench/bench_contact.py
 	$(PY) bench/bench_graph.py
+	$(PY) bench/bench_lockstep.py
 	$(PY) bench/bench_bridge.py
 
 train-fk: setup

@@ -1,4 +1,5 @@
-"""``ros2 launch hexa_sim sim.launch.py [backend:=motor_model]`` on a full ROS 2 install.
+"""``ros2 launch hexa_sim sim.launch.py [backend:=motor_model] [clock:=wall] [real_time_factor:=0]`` on a full
+ROS 2 install.
 
 Reads the same graph file as ``hexa launch sim`` (hexa_sim/graphs/sim.yaml), so both start the same nodes
 with the same names, parameters and remappings.
@@ -11,10 +12,11 @@ from launch_ros.actions import Node
 from hexa_msgs_py.graph import load_graph
 
 GRAPH = "sim"
+ARGUMENTS = {"backend": "motor_model", "clock": "lockstep", "real_time_factor": "1.0"}
 
 
 def _nodes(context):
-    graph = load_graph(GRAPH, {"backend": LaunchConfiguration("backend").perform(context)})
+    graph = load_graph(GRAPH, {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS})
     actions = []
     for entry in graph.nodes:
         parameters = ([str(graph.params_file)] if graph.params_file else []) + [entry.parameters]
@@ -26,5 +28,5 @@ def _nodes(context):
 
 
 def generate_launch_description() -> LaunchDescription:
-    return LaunchDescription([DeclareLaunchArgument("backend", default_value="motor_model"),
-                              OpaqueFunction(function=_nodes)])
+    return LaunchDescription([DeclareLaunchArgument(name, default_value=value) for name, value in ARGUMENTS.items()]
+                             + [OpaqueFunction(function=_nodes)])

@@ -1,0 +1,31 @@
+"""The control core and the nodes import neither the simulator nor matplotlib: installing the PID nodes on a robot
+PC needs no PyBullet, and the core runs without ROS (each module imported alone, in a fresh interpreter).
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_controller", "hexa_control.hybrid",
+        "hexa_control.impedance", "hexa_control.ilc", "hexa_control.safety", "hexa_control.supervisor_runtime",
+        "hexa_control.trajectory", "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep")
+NODES = ("hexa_control.motor_pid_node", "hexa_control.hybrid_supervisor_node", "hexa_control.trajectory_node",
+         "hexa_kinematics.kinematics_node")
+FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy"),
+             "node": ("hexa_sim", "pybullet", "matplotlib")}
+
+
+def loaded(module: str) -> set[str]:
+    code = f"import sys, {module}; print('\\n'.join(sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return set(out.stdout.split())
+
+
+@pytest.mark.parametrize("module, kind", [(m, "core") for m in CORE] + [(m, "node") for m in NODES])
+def test_import_rules(module, kind):
+    mods = loaded(module)
+    bad = sorted(m for m in mods for f in FORBIDDEN[kind] if m == f or m.startswith(f + "."))
+    assert not bad, f"{module} ({kind}) imports {bad}"
