@@ -42,7 +42,10 @@ def contact_parameters() -> dict:
 
 
 def lockstep_graph(tmp_path, task: str):
-    params = contact_parameters() if task == "contact" else {}
+    params = contact_parameters() if task in ("contact", "learning") else {}
+    if task == "learning":   # tare at rest, then one learning trial: the hold, the move down, the dwell
+        params["hexa_plant"]["tare_time"] = 0.3
+        params["hexa_supervisor"] |= {"trial_start": 0.5, "trial_duration": TOUCH.duration}
     params.setdefault("hexa_plant", {})["real_time_factor"] = 0.0
     return sim_graph(tmp_path, backend="pybullet", clock="lockstep", **params)
 
@@ -114,6 +117,23 @@ def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):
     if task == "contact":   # the touch happened: it is a contact trial, not free motion
         tr = ClosedLoop(graph).run(RUN).arrays()
         assert np.nanmax(np.linalg.norm(tr["true_force"], axis=1)) > 1.0
+
+
+def test_a_learning_trial_through_the_lockstep_graph_equals_in_process(tmp_path):
+    graph = lockstep_graph(tmp_path, "learning")
+    loop = ClosedLoop(graph)
+    loop.run(RUN)
+    assert len(loop.iterations) == 1 and loop.iterations[0]["contact_samples"] > 0, loop.iterations
+    probe = Probe({"/hexa_supervisor/iteration": DiagnosticArray, names.JOINT_STATES: JointState})
+    launcher = start(graph)
+    try:
+        assert probe.wait_for("/hexa_supervisor/iteration", 1, timeout=90), "\n".join(launcher.lines[-30:])
+    finally:
+        launcher.stop()
+        probe.close()
+    status = probe.take("/hexa_supervisor/iteration")[0][1].status[0]
+    through_dds = {v.key: v.value for v in status.values}
+    assert through_dds == {k: str(v) for k, v in loop.iterations[0].items()}
 
 
 @pytest.mark.parametrize("task", ["helix", "contact"])

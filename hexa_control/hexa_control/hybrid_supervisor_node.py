@@ -193,6 +193,8 @@ class HybridSupervisorNode(Node):
         """x_r stamped with the time it is for (x_d's or the F/T reading's stamp), not with when it was computed:
         the kinematics node differentiates successive references over their stamps.
         """
+        while self.runtime.ended:
+            self._publish_iteration(self.runtime.ended.pop(0))
         msg = pose_to_msg(x_r, stamp)
         self._answer.store(stamp_to_ns(stamp), msg)
         self._pub_ref.publish(msg)
@@ -228,11 +230,14 @@ class HybridSupervisorNode(Node):
 
     def _stop_learning(self, _request, response):
         result = self.runtime.stop_trial(now_seconds(self))
+        self._publish_iteration(result)
+        response.success, response.message = result.success, result.message
+        return response
+
+    def _publish_iteration(self, result) -> None:
         if result.values is not None:
             self._pub_iter.publish(diagnostic_array(self, OK, f"iteration {result.values['iteration']}",
                                                     result.values))
-        response.success, response.message = result.success, result.message
-        return response
 
     def _reset_learning(self, _request, response):
         self.core.reset_learning()

@@ -8,7 +8,8 @@
   starts a hold: the last x_r (x_c before the first) is what the robot should keep (:meth:`held_reference`).
 * dt is the difference of the step stamps; a stamp that does not advance restarts the reference shaping.
 * A learning trial runs from :meth:`start_trial` to :meth:`stop_trial`, which learns from it (eq. 31) when the
-  ``learning`` parameter is on.
+  ``learning`` parameter is on; the services call them, or the step itself at the scheduled stamps
+  (``trial_start``, ``trial_duration``, ``trial_period``: the ended trials wait in :attr:`ended`).
 
 Levels are those of diagnostic_msgs/DiagnosticStatus: 0 OK, 1 WARN, 2 ERROR.
 """
@@ -40,6 +41,13 @@ class SupervisorNodeParams:
                                 low=0.01, high=10.0)
     ft_service: str = spec(names.ZERO_FT_SERVICE, "the plant's or bridge's tare service (std_srvs/Trigger)",
                            read_only=True)
+    trial_start: float = spec(-1.0, "start a learning trial at this time of the step stamps [s] (-1: only by "
+                                    "~/start_learning; in lockstep a simulated time, so trials are reproducible)",
+                              low=-1.0, high=1e6, read_only=True)
+    trial_duration: float = spec(5.0, "... and end it (learn) this much later [s]", low=0.01, high=1e6,
+                                 read_only=True)
+    trial_period: float = spec(0.0, "... and start the next one this much after the last started [s] (0: one trial)",
+                               low=0.0, high=1e6, read_only=True)
 
 
 def impedance_overrides(kinematics: HexaKinematics) -> dict:
@@ -57,7 +65,8 @@ class TrialResult:
 
 
 class SupervisorRuntime:
-    def __init__(self, core: HybridSupervisor, input_timeout: float, learning: bool) -> None:
+    def __init__(self, core: HybridSupervisor, input_timeout: float, learning: bool,
+                 schedule: SupervisorNodeParams | None = None) -> None:
         self.core = core
         self.input_timeout = input_timeout
         self.learning_wanted = learning
@@ -70,6 +79,9 @@ class SupervisorRuntime:
         self.status, self.level = "waiting for x_d and x_c", WARN
         self.trial_started: float | None = None
         self._last_step: float | None = None
+        self._schedule = schedule if schedule is not None and schedule.trial_start >= 0.0 else None
+        self._next_trial = None if self._schedule is None else self._schedule.trial_start
+        self.ended: list[TrialResult] = []   # trials ended by the schedule, for the caller to report
 
     @classmethod
     def build(cls, impedance: ImpedanceParams, ilc: IlcParams, safety: SafetyParams, supervisor: SupervisorParams,
@@ -77,7 +89,7 @@ class SupervisorRuntime:
         """The supervisor of these parameter sets, with the workspace check of ``kinematics``."""
         core = HybridSupervisor(impedance, safety, ilc, lambda pose: kinematics.inverse(pose, valid_mask=True)[1],
                                 supervisor)
-        return cls(core, node.input_timeout, supervisor.learning)
+        return cls(core, node.input_timeout, supervisor.learning, node)
 
     @classmethod
     def from_values(cls, values: dict, kinematics: HexaKinematics) -> "SupervisorRuntime":
@@ -113,6 +125,8 @@ class SupervisorRuntime:
         """
         if self.desired is None or self.current is None:
             return None
+        if self._schedule is not None:
+            self._scheduled_trials(stamp)
         prev, self._last_step = self._last_step, stamp
         if prev is None or stamp <= prev:
             self.core.shaper.reset()
@@ -151,6 +165,17 @@ class SupervisorRuntime:
         return None if self.current is None else self.current[0]
 
     # --- learning trials ----------------------------------------------------------------------------------
+    def _scheduled_trials(self, stamp: float) -> None:
+        """End the running trial and start the next one at their stamps (half a step early at most: stamps are
+        whole nanoseconds).
+        """
+        sched, eps = self._schedule, DEFAULT_DT / 2
+        if self.trial_started is not None and stamp >= self.trial_started + sched.trial_duration - eps:
+            self.ended.append(self.stop_trial(stamp))
+        if self._next_trial is not None and self.trial_started is None and stamp >= self._next_trial - eps:
+            self.start_trial(stamp)
+            self._next_trial = stamp + sched.trial_period if sched.trial_period > 0 else None
+
     def start_trial(self, now: float) -> str:
         self.trial_started = now
         self.core.params = replace(self.core.params, learning=self.learning_wanted)

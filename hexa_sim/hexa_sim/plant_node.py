@@ -184,6 +184,8 @@ class PlantNode(Node):
 
     def _publish_tick(self) -> None:
         stamp = ns_to_stamp(self._tick * self._period_ns)
+        if self._multibody and self.params.tare_due(stamp_to_ns(stamp)):
+            self.plant.tare()
         self._barrier.open(stamp_to_ns(stamp), time.monotonic())
         self._tick_messages = []
         self._publish_state(stamp)

@@ -50,6 +50,8 @@ class PlantParams:
                                read_only=True)
     ft_noise_scale: float = spec(1.0, "F/T noise, times the data sheet's", low=0.0, high=100.0, read_only=True)
     seed: int = spec(0, "seed of the motor spread and the F/T noise", low=0, high=2**31 - 1, read_only=True)
+    tare_time: float = spec(-1.0, "clock lockstep: tare the F/T sensor before publishing the tick at this simulated "
+                                  "time [s] (-1: only by the service)", low=-1.0, high=1e6, read_only=True)
 
     def __post_init__(self) -> None:
         if 0.0 < self.real_time_factor < 0.01:
@@ -94,6 +96,11 @@ class PlantParams:
             plant = MotorBank(motors, 1.0 / self.physics_rate_hz, kin.inverse(kin.geometry.home_pose))
         plant.step(np.zeros(6), self.steps_per_tick)
         return plant
+
+    def tare_due(self, stamp_ns: int) -> bool:
+        """Whether the tick stamped ``stamp_ns`` is the one to tare at (the tick nearest ``tare_time``)."""
+        period = round(1e9 / self.publish_rate_hz)
+        return self.tare_time >= 0.0 and stamp_ns == round(self.tare_time * 1e9 / period) * period
 
     def check_clock(self, lockstep: bool) -> None:
         """The pacing parameters that need simulated time (checked by the node, which knows the clock mode)."""

@@ -76,7 +76,7 @@ class ClosedLoop:
     def __init__(self, graph: Graph) -> None:
         motors = load_motors()
         kin = HexaKinematics()
-        plant = from_values(PlantParams, node_parameters(graph, PLANT))
+        self.plant_params = plant = from_values(PlantParams, node_parameters(graph, PLANT))
         self.plant = plant.make_plant(motors)
         self.steps = plant.steps_per_tick
         self.period_ns = int(round(1e9 / plant.publish_rate_hz))
@@ -89,6 +89,7 @@ class ClosedLoop:
         self.tick = 0
         self.applied = np.zeros(6)
         self.trace = Trace()
+        self.iterations: list[dict] = []   # the supervisor's iteration logs (scheduled learning trials)
 
     @property
     def multibody(self) -> bool:
@@ -105,6 +106,8 @@ class ClosedLoop:
         stamp = ns_to_stamp(self.tick * self.period_ns)
         t = stamp_to_seconds(stamp)
         plant, tr = self.plant, self.trace
+        if self.multibody and self.plant_params.tare_due(self.tick * self.period_ns):
+            plant.tare()
         theta, velocity = msg_to_joints(joints_to_msg(plant.encoder(), stamp, velocity=plant.rotor_velocity))
         wrench = np.full(6, np.nan)
         if self.multibody:
@@ -119,6 +122,8 @@ class ClosedLoop:
         if sup.force_axes:
             sup.set_wrench(wrench, t)
         x_r = sup.step(t, t)
+        self.iterations += [r.values for r in sup.ended if r.values is not None]
+        sup.ended.clear()
         if x_r is None:
             x_r = sup.held_reference()
         x_r = msg_to_pose(pose_to_msg(x_r, stamp))
