@@ -1,6 +1,6 @@
-"""Contact experiment benchmark (``make bench``): wall time of the ILC experiment in-process, 40 iterations of the
-touch trial (5 s of robot time each) with the paper's law, against the issue's goal of 60 s; and the cost of one
-supervisor control step (impedance, learning sample, safety, workspace check) without the plant.
+"""Contact experiment benchmark (``make bench``): wall time of the ILC experiment in-process (the lockstep sim graph
+in one process), 40 iterations of the repeated touch with the paper's law, against the goal of 60 s; and the cost
+of one supervisor control step (impedance, learning sample, safety, workspace check) without the plant.
 """
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from hexa_control.contact_experiment import run_ilc
+from hexa_control.contact_experiment import TouchTrial, run_ilc
 from hexa_control.hybrid import HybridSupervisor
 from hexa_control.ilc import IlcParams
 from hexa_control.impedance import impedance_defaults
@@ -25,8 +25,9 @@ def main() -> None:
     t0 = time.perf_counter()
     run = run_ilc(1.0, IlcParams(), 40, keep=(), kinematics=kin)
     wall = time.perf_counter() - t0
-    print(f"40 iterations (200 s of robot time) in-process: {wall:.1f} s wall (goal <= 60 s), "
-          f"final force {run.logs[-1].final_force[2]:.2f} N")
+    robot = TouchTrial().start(40)
+    print(f"40 iterations ({robot:.0f} s of robot time) in-process: {wall:.1f} s wall (goal <= 60 s), "
+          f"{robot / wall:.1f}x real time, final force {run.logs[-1].final_force[2]:.2f} N")
     sup = HybridSupervisor(impedance_defaults(kin, selection=(0, 0, 1, 0, 0, 0)), SafetyParams(), IlcParams(),
                            lambda pose: kin.inverse(pose, valid_mask=True)[1])
     home = np.asarray(kin.geometry.home_pose, dtype=float)

@@ -1,6 +1,6 @@
 """Position experiment benchmark (``make bench``): wall time of the helix experiment (one turn of the issue's
-helix, 9 s of robot time plus 0.5 s hold and 0.5 s tail) in-process per PID mode, and through the node graph
-(``hexa launch sim`` with the trajectory; the figure includes the graph's start-up and its 2.5 s start delay).
+helix, 9 s of robot time plus 0.5 s hold and 0.5 s tail) per PID mode in-process (the lockstep sim graph in one
+process) and through the launched lockstep graph (the figure includes the graph's start-up).
 
 In-process runs are timed three times, the best is the figure (this VM varies up to 2x between runs); the graph
 run once per mode.
@@ -38,8 +38,8 @@ def main() -> None:
         graph = run_helix_graph(mode, gains, loop)
         wall = time.perf_counter() - t0
         a, b = inproc.table(), graph.table()
-        print(f"{mode:14s} {min(times):15.2f} {wall:10.1f}   MAE {a.mae.mean():.3f} / {b.mae.mean():.3f}, "
-              f"median {a.median.mean():.3f} / {b.median.mean():.3f}")
+        print(f"{mode:14s} {min(times):15.2f} {wall:10.1f}   MAE {a.mae.mean():.4f} / {b.mae.mean():.4f}"
+              + ("" if (a.mae == b.mae).all() else "  (DIFFER)"))
 
 
 if __name__ == "__main__":

@@ -22,7 +22,8 @@ from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.probe import Probe
 
 __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_and_wait_for_zero_volts", "start",
-           "poses", "joints", "tracking_error", "cpu_seconds", "wait_until"]
+           "assert_clean_exit", "poses", "joints", "tracking_error", "cpu_seconds",
+           "wait_until"]
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", **parameters) -> Graph:
@@ -107,6 +108,17 @@ def start(graph: Graph, composed: bool = False) -> Launcher:
     launcher = Launcher(graph, composed=composed, echo=lines.append)
     launcher.lines = lines
     return launcher.start()
+
+
+def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
+    """Assert that no process of ``launcher`` died while it ran and that each exited with 0 when stopped (``codes``,
+    from ``launcher.stop()``); name those that did not, with their exit code (negative: the signal that ended them)
+    and their last output lines.
+    """
+    bad = dict(launcher.exits) | {label: code for label, code in codes.items() if code != 0}
+    tails = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")][-15:] for label in bad}
+    assert not bad, "\n".join(f"{label} exited with {code}:\n  " + "\n  ".join(tails[label])
+                               for label, code in bad.items())
 
 
 def tracking_error(actual, desired, t_from: float, t_to: float) -> np.ndarray:

@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
-from graph_tools import poses, sim_graph, start, wait_until
+from graph_tools import assert_clean_exit, poses, sim_graph, start, wait_until
 from sensor_msgs.msg import JointState
 from test_graph_pybullet import at_rest
 
-from hexa_control.contact_experiment import ContactSetup, run_ilc
+from hexa_control.contact_experiment import ContactSetup
 from hexa_description import load_geometry
 from hexa_msgs_py import names
-from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, stamp_to_seconds
+from hexa_msgs_py.convert import msg_to_vector
 from hexa_msgs_py.probe import Probe, call_trigger, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -31,7 +31,11 @@ def supervisor_diagnostics(probe: Probe) -> list[dict]:
             for s in d.status if s.name == SUPERVISOR]
 
 
-def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
+def test_the_supervisors_services_and_parameters_on_the_wall_clock_graph(tmp_path):
+    """clock:=wall (what hardware-in-the-loop work runs): the tare forwarded, a learning trial framed by the
+    services, the compliance, live parameters, the collision latch and its reset. What the trial computes is
+    compared with in-process in lockstep (test_graph_lockstep.py), where it is exactly equal.
+    """
     setup = ContactSetup()
     trial, env = setup.trial, setup.environment
     start_delay = 10.0
@@ -56,13 +60,12 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
         # one trial: from hold (0.5 s before the move) to the end of the dwell
         time.sleep(max(t_first + start_delay - trial.hold - time.monotonic(), 0.0))
         assert call_trigger(probe, f"{SUPERVISOR}/start_learning").success
-        t_trial = time.time()
         time.sleep(trial.duration)
         reply = call_trigger(probe, f"{SUPERVISOR}/stop_learning")
         assert reply.success, reply.message
         graph_log = dict(item.split("=", 1) for item in reply.message.split(", "))
-        wrench = [(stamp_to_seconds(m.header.stamp), msg_to_wrench(m)[2]) for _, m in probe.take(names.FT_WRENCH)]
-        fz = np.array([f for t, f in wrench if t_trial <= t <= t_trial + trial.duration])
+        # pressing harder than f_d = 0 in contact: K_d learns down (eq. 31)
+        assert int(graph_log["contact_samples"]) > 0 and float(graph_log["next_stiffness"]) < 1000.0, graph_log
         true_force = np.array([msg_to_vector(m)[2] for _, m in probe.take(names.TRUE_CONTACT_FORCE)])
         assert true_force.max() > 3.0, "the plate touched the obstacle"
         # the compliance: while pressing, x_r sits above x_d
@@ -92,18 +95,4 @@ def test_learning_trial_through_the_graph_agrees_with_in_process(tmp_path):
     finally:
         codes = launcher.stop()
         probe.close()
-    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
-
-    local = run_ilc(1.0, iterations=1, setup=setup, keep=(1,))
-    log, trace = local.logs[0], local.traces[1]
-    # tolerances: the graph adds about a period of transport delay per hop and this VM's stalls; the steady force
-    # and what is learnt from the whole contact agree within 20-30 %; the touch itself rings over DDS (spikes of
-    # up to 2x the in-process peak at touch-down were seen in the demo's runs), so its peak is held to 2.5x
-    assert float(graph_log["final_force"]) == pytest.approx(log.final_force[2], rel=0.2)
-    assert trace.force[:, 2].max() / 1.2 <= fz.max() <= 2.5 * trace.force[:, 2].max()
-    assert float(graph_log["peak_force"]) <= 2.5 * log.peak_force[2]
-    # K_d learns from x_e f_e (both large in contact); B_d's step, from the differentiated, encoder-quantised x_c,
-    # is small and noisy in both (a few % of B_d, either sign over DDS)
-    learnt_graph, learnt_local = 1000.0 - float(graph_log["next_stiffness"]), 1000.0 - log.next_stiffness[2]
-    assert learnt_graph == pytest.approx(learnt_local, rel=0.3)
-    assert abs(1000.0 - float(graph_log["next_damping"])) < 100.0 and abs(1000.0 - log.next_damping[2]) < 100.0
+    assert_clean_exit(launcher, codes)

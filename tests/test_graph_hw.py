@@ -16,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from graph_tools import (
     EmulatorProcess,
+    assert_clean_exit,
     bridge_values,
     hw_graph,
     kill_and_wait_for_zero_volts,
@@ -88,7 +89,7 @@ def helix_rms(launcher, probe: Probe) -> tuple[float, float]:
         quarters = [tracking_error(actual, desired, a, b) for a, b in zip(edges, edges[1:], strict=False)]
     finally:
         codes = launcher.stop()
-    assert all(code == 0 for code in codes.values()), codes
+    assert_clean_exit(launcher, codes)
     assert len(err) > 0.5 * (WINDOW[1] - WINDOW[0]) / PERIOD, len(err)   # FK at >= 100 Hz received
     return float(np.sqrt(np.mean(err ** 2))), float(np.median([np.sqrt(np.mean(q ** 2)) for q in quarters]))
 
@@ -210,7 +211,7 @@ def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emula
         refusals = [line for line in launcher.lines if "refusing it" in line]
     finally:
         codes = launcher.stop()
-    assert all(code == 0 for code in codes.values()), codes
+    assert_clean_exit(launcher, codes)
     message = bridge_values(probe)[-1]["message"]
     assert "0xdeadbeef" in message and f"{p.SCHEMA_HASH:#010x}" in message, message
     assert refusals, launcher.lines[-10:]

@@ -12,13 +12,16 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from graph_tools import sim_graph, start, wait_until
+from graph_tools import assert_clean_exit, sim_graph, start, wait_until
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
-from hexa_control.contact_experiment import TouchTrial
+from hexa_control.contact_experiment import TouchTrial, run_ilc
+from hexa_control.contact_graph import run_contact_graph
 from hexa_control.experiments.closed_loop import ClosedLoop
+from hexa_control.ilc import IlcParams
+from hexa_control.supervisor_runtime import iteration_values
 from hexa_description import load_geometry
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.bag import BagRecorder
@@ -42,10 +45,7 @@ def contact_parameters() -> dict:
 
 
 def lockstep_graph(tmp_path, task: str):
-    params = contact_parameters() if task in ("contact", "learning") else {}
-    if task == "learning":   # tare at rest, then one learning trial: the hold, the move down, the dwell
-        params["hexa_plant"]["tare_time"] = 0.3
-        params["hexa_supervisor"] |= {"trial_start": 0.5, "trial_duration": TOUCH.duration}
+    params = contact_parameters() if task == "contact" else {}
     params.setdefault("hexa_plant", {})["real_time_factor"] = 0.0
     return sim_graph(tmp_path, backend="pybullet", clock="lockstep", **params)
 
@@ -70,7 +70,7 @@ def run_graph(graph, composed: bool = False, seconds: float = RUN, bag=None) -> 
         if recorder is not None:
             recorder.stop()
         probe.close()
-    assert launcher.exits == [] and set(codes.values()) == {0}, (codes, launcher.lines[-20:])
+    assert_clean_exit(launcher, codes)
     out = {}
     for topic in topics:
         key = "position" if topic == names.JOINT_STATES else "effort"
@@ -119,21 +119,14 @@ def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):
         assert np.nanmax(np.linalg.norm(tr["true_force"], axis=1)) > 1.0
 
 
-def test_a_learning_trial_through_the_lockstep_graph_equals_in_process(tmp_path):
-    graph = lockstep_graph(tmp_path, "learning")
-    loop = ClosedLoop(graph)
-    loop.run(RUN)
-    assert len(loop.iterations) == 1 and loop.iterations[0]["contact_samples"] > 0, loop.iterations
-    probe = Probe({"/hexa_supervisor/iteration": DiagnosticArray, names.JOINT_STATES: JointState})
-    launcher = start(graph)
-    try:
-        assert probe.wait_for("/hexa_supervisor/iteration", 1, timeout=90), "\n".join(launcher.lines[-30:])
-    finally:
-        launcher.stop()
-        probe.close()
-    status = probe.take("/hexa_supervisor/iteration")[0][1].status[0]
-    through_dds = {v.key: v.value for v in status.values}
-    assert through_dds == {k: str(v) for k, v in loop.iterations[0].items()}
+def test_learning_trials_through_the_lockstep_graph_equal_in_process(tmp_path):
+    """Two learning trials of the contact experiment (the demo's run_contact_graph against run_ilc): the iteration
+    logs the supervisor publishes equal the in-process ones, value for value.
+    """
+    through_dds = run_contact_graph(tmp_path / "bag", 1.0, IlcParams(), trials=2, echo=lambda line: None)
+    local = run_ilc(1.0, IlcParams(), 2, keep=())
+    assert all(log.contact > 0 for log in local.logs), "the trials touched the obstacle"
+    assert through_dds == [{k: str(v) for k, v in iteration_values(log).items()} for log in local.logs]
 
 
 @pytest.mark.parametrize("task", ["helix", "contact"])

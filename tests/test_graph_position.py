@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
-from graph_tools import sim_graph, start, wait_until
+from graph_tools import assert_clean_exit, sim_graph, start, wait_until
 
 from hexa_control.position_experiment import PositionExperiment, run_helix
 from hexa_control.position_graph import run_helix_graph
@@ -25,19 +25,23 @@ MOTORS = load_motors()
 LOOP = LoopParams(**encoder_defaults(MOTORS.encoder_resolution))
 MODELS = [m.model for m in MOTORS.motors]
 GAINS = study_gains(MODELS)
-# The stated agreement, graph vs in-process, of each motor's median absolute error over the helix [deg]. The graph
-# adds transport delay and this VM's stalls: a stalled process lets the motors lag by degrees for a moment, which
-# moves the MAE (measured: 0.01-0.25 deg more over DDS in continuous mode) but hardly the median (0.01-0.09 deg in
-# most runs; one clean-clone run, with the supervisor as a tenth process on the 2 cores, 0.11-0.15 deg on every
-# motor at once: a loaded machine, not a motor).
-AGREEMENT = 0.2
 
 
-def test_graph_and_in_process_helix_agree():
+@pytest.mark.parametrize("mode", ["continuous", "double_loop"])
+def test_the_helix_through_the_lockstep_graph_equals_in_process(mode):
+    """Hexa experiment position --graph: the encoders and x_d received over DDS are the in-process run's at every
+    stamp, and so is Table 3.
+    """
     exp = PositionExperiment()
-    graph = run_helix_graph("continuous", GAINS, LOOP, exp).table()
-    inproc = run_helix("continuous", GAINS, LOOP, exp).table()
-    assert np.all(np.abs(graph.median - inproc.median) <= AGREEMENT), (graph.median, inproc.median)
+    graph = run_helix_graph(mode, GAINS, LOOP, exp)
+    inproc = run_helix(mode, GAINS, LOOP, exp)
+    rows = np.searchsorted(inproc.time, graph.time)
+    np.testing.assert_array_equal(inproc.time[rows], graph.time)
+    np.testing.assert_array_equal(graph.encoder, inproc.encoder[rows])
+    np.testing.assert_array_equal(graph.desired, inproc.desired[rows])
+    assert graph.time[0] <= exp.hold and graph.time[-1] >= inproc.end, "the whole helix crossed DDS"
+    for name in ("mse", "mae", "nrmse"):
+        np.testing.assert_array_equal(getattr(graph.table(), name), getattr(inproc.table(), name))
 
 
 def pid_status(probe: Probe, motor: int, after: float) -> dict[str, str]:
@@ -72,7 +76,7 @@ def test_pid_nodes_run_the_double_loop_and_switch_mode_live(tmp_path):
     finally:
         codes = launcher.stop()
         probe.close()
-    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+    assert_clean_exit(launcher, codes)
 
 
 def test_sysid_through_the_topics_of_a_running_plant(tmp_path):
@@ -93,4 +97,4 @@ def test_sysid_through_the_topics_of_a_running_plant(tmp_path):
     for i in range(3):
         assert found[i].model.a == pytest.approx(MOTORS.motors[i].model.a, rel=0.05), (i, found[i].model)
         assert found[i].model.c == pytest.approx(MOTORS.motors[i].model.c, rel=0.05), (i, found[i].model)
-    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+    assert_clean_exit(launcher, codes)

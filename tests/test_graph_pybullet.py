@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
-from graph_tools import joints, poses, sim_graph, start, tracking_error, wait_until
+from graph_tools import assert_clean_exit, joints, poses, sim_graph, start, tracking_error, wait_until
 from sensor_msgs.msg import JointState
 
 from hexa_description import load_geometry
@@ -43,13 +43,18 @@ def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
     return bool(np.all(np.ptp(positions, axis=0) <= 1.01 * 0.006405358))
 
 
+def last_stamp(observer: Probe, topic: str) -> float:
+    """The newest stamp [s] received on ``topic`` (-inf before the first)."""
+    return max((stamp_to_seconds(m.header.stamp) for _, m in observer.take(topic)), default=-np.inf)
+
+
 def wrenches(observer: Probe, seconds: float) -> np.ndarray:
-    """The F/T readings the plant stamped (node clock = wall time) in the next ``seconds``. Judged by the stamp,
-    not by the receive time: when this VM stalls the observer, readings published before a tare arrive after it.
+    """The F/T readings stamped in the next ``seconds`` of the graph's time. Judged by the stamp, not by the
+    receive time: readings published before a tare may arrive after it.
     """
-    t_from = time.time()
-    time.sleep(seconds)
-    msgs = [m for _, m in observer.take(names.FT_WRENCH) if stamp_to_seconds(m.header.stamp) >= t_from]
+    t_from = last_stamp(observer, names.FT_WRENCH)
+    assert wait_until(lambda: last_stamp(observer, names.FT_WRENCH) >= t_from + seconds, 10.0 + 2 * seconds)
+    msgs = [m for _, m in observer.take(names.FT_WRENCH) if t_from < stamp_to_seconds(m.header.stamp)]
     assert msgs and all(m.header.frame_id == names.FT_FRAME for m in msgs)
     return np.array([msg_to_wrench(m) for m in msgs])
 
@@ -64,15 +69,16 @@ def closure_mm(observer: Probe, t_from: float) -> np.ndarray:
 
 def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
     """At rest before the helix: the F/T reads the tool's weight, and after the zero service ~0. Then one helix
-    turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm.
+    turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm. In lockstep
+    (the sim graph's default), so the figures do not depend on this VM's load.
     """
     start_delay = 10.0
-    graph = sim_graph(tmp_path, backend="pybullet", hexa_trajectory={"start_delay": start_delay})
+    graph = sim_graph(tmp_path, backend="pybullet", clock="lockstep", hexa_trajectory={"start_delay": start_delay})
     launcher = start(graph)
     try:
         for topic, count in ((names.FT_WRENCH, 50), (names.POSE_DESIRED, 1), (names.TRUE_PLATE_POSE, 1)):
             assert observer.wait_for(topic, count, timeout=40), f"{topic}\n" + "\n".join(launcher.lines[-30:])
-        t_first = time.monotonic()
+        t_first = last_stamp(observer, names.POSE_DESIRED)
         # the PIDs hold their start angles until the first reference, then take the start pose (the arms sink
         # wherever they are unpowered: the gearbox friction is below their load; the plant runs before the PIDs
         # are up): wait until every motor holds within one count over half a second
@@ -87,23 +93,24 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         fk = poses(observer.take(names.PLATE_POSE))[1][-20:, :3].mean(axis=0)
         assert np.linalg.norm(truth - fk) < 1.5e-3
         t_helix = time.monotonic()
-        time.sleep(max(t_first + start_delay + 9.5 - time.monotonic(), 0.0))  # the rest of the delay, the turn, ramps
+        # the rest of the delay, the turn and its ramps
+        assert wait_until(lambda: last_stamp(observer, names.TRUE_PLATE_POSE) >= t_first + start_delay + 9.5, 60.0)
+        time.sleep(1.5)   # the plant's last per-second diagnostics
         desired = observer.take(names.POSE_DESIRED)
         td, pd = poses(desired)
         t0 = td[np.argmax(np.linalg.norm(pd - pd[0], axis=1) > 1e-6)]  # the helix leaves its start pose
         err = tracking_error(observer.take(names.TRUE_PLATE_POSE), desired, t0 + 1.0, t0 + 9.0)
         rms = float(np.sqrt(np.mean(err ** 2)))
-        assert len(err) > 0.6 * 200.0 * 8.0  # enough samples (the plant pauses while this VM stalls it)
-        # 1.0-1.3 mm in the library (tests/test_plant.py's loop); over DDS 1.3-1.7 mm, this VM's process stalls
-        assert rms <= 3e-3, f"true plate RMS error {rms * 1e3:.3f} mm on the helix"
-        # in process the helix keeps it below 0.01 mm (tests/test_plant.py); over DDS, when this VM stalls a PID
-        # process, its loop can burst into an oscillation whose backlash impacts reach ~0.08 mm for a moment
+        assert len(err) == round(200.0 * 8.0) + 1, len(err)   # every tick crossed DDS
+        # measured RMSMEAS mm, on every run; 1.0-1.3 mm in the library (tests/test_plant.py's PD loop)
+        assert rms <= 1.3e-3, f"true plate RMS error {rms * 1e3:.3f} mm on the helix"
+        # measured CLOSMEAS mm at most; in process the helix keeps it below 0.01 mm (tests/test_plant.py)
         closure = closure_mm(observer, t_helix)
-        assert np.median(closure) <= 0.05 and closure.max() < 0.25, closure
+        assert closure.max() <= 0.05, closure
         assert observer.take(names.TRUE_CONTACT_FORCE), "the ground-truth contact force is published"
     finally:
         codes = launcher.stop()
-    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+    assert_clean_exit(launcher, codes)
 
 
 def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
@@ -128,13 +135,17 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
         time.sleep(1.0)  # the reference goes stale: the PIDs stop commanding
         reply = call_trigger(observer, names.RESET_SERVICE)
         assert reply.success, reply.message
-        observer.clear()
-        assert observer.wait_for(names.JOINT_STATES, 2, timeout=5)
-        after = joints(observer.take(names.JOINT_STATES))[1][0]
+        # the first state stamped after the answer (states from before the reset, the arms sunk at 0 V, may still
+        # be in flight; after it they sink again: the PIDs' reference is stale)
+        asked = time.time()
+        after_reset = lambda: [s for s in observer.take(names.JOINT_STATES)   # noqa: E731
+                               if stamp_to_seconds(s[1].header.stamp) > asked]
+        assert wait_until(after_reset, 5.0) is not None
+        after = joints(after_reset())[1][0]
         # home, with each rotor half the backlash behind its arm, read in whole encoder counts (not the states
         # before the press: they depend on how far the arms sank before the PIDs were up, the gearbox friction
         # being below their gravity load)
         np.testing.assert_allclose(after, kin.inverse(GEOMETRY.home_pose) - 0.0087 / 2, atol=0.0065)
     finally:
         codes = launcher.stop()
-    assert all(code == 0 for code in codes.values()), (codes, launcher.lines[-20:])
+    assert_clean_exit(launcher, codes)

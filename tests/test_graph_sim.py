@@ -7,7 +7,16 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
-from graph_tools import joints, kill_and_wait_for_zero_volts, poses, sim_graph, start, tracking_error
+from graph_tools import (
+    assert_clean_exit,
+    joints,
+    kill_and_wait_for_zero_volts,
+    poses,
+    sim_graph,
+    start,
+    tracking_error,
+    wait_until,
+)
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
@@ -16,7 +25,7 @@ from hexa_control.report import resample
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.cli.bag import BagRecorder, play_bag
-from hexa_msgs_py.convert import pose_to_msg
+from hexa_msgs_py.convert import pose_to_msg, stamp_to_seconds
 from hexa_msgs_py.probe import Probe, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -43,37 +52,34 @@ def test_helix_tracking_and_live_gains(tmp_path, composed):
         observer.close()
 
 
+def last_stamp(observer: Probe, topic: str = names.JOINT_STATES) -> float:
+    """The newest stamp [s] received on ``topic`` (-inf before the first)."""
+    return max((stamp_to_seconds(m.header.stamp) for _, m in observer.take(topic)), default=-np.inf)
+
+
 def helix_tracking_and_live_gains(tmp_path, observer, composed):
+    # lockstep, the sim graph's default (simulated time: what it computes does not depend on this VM's load);
     # 21 s of helix: 2.5 turns of 25 mm radius, 8 s each, 15 mm of descent in all (6 mm per turn)
-    graph = sim_graph(tmp_path, hexa_trajectory={"turns": 2.5, "rise": 0.006})
+    graph = sim_graph(tmp_path, clock="lockstep", hexa_trajectory={"turns": 2.5, "rise": 0.006})
     recorder = BagRecorder(tmp_path / "bag", [names.JOINT_STATES, names.PLATE_POSE])
     recorder.start()
     launcher = start(graph, composed)
     try:
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
-        t_start = time.monotonic()
-        time.sleep(2.5 + 12.5)  # start_delay, then 12.5 s of motion
-        # 1. plate tracking over the first 12 s of motion, after the first second (this VM's freezes of up to
-        # 150 ms leave single spikes of several mm; the longer the window, the less one of them weighs)
+        t_first = last_stamp(observer, names.POSE_DESIRED)
+        assert wait_until(lambda: last_stamp(observer) >= t_first + 2.5 + 12.5, 60.0), "\n".join(launcher.lines[-30:])
+        # 1. plate tracking (FK of the encoders against x_d) over the first 12 s of motion, after the first second
         desired = observer.take(names.POSE_DESIRED)
-        t0 = poses(desired)[0][0] + 2.5  # motion starts after start_delay
+        td, pd = poses(desired)
+        t0 = td[np.argmax(np.linalg.norm(pd - pd[0], axis=1) > 1e-9)]  # the helix leaves its start pose
         err = tracking_error(observer.take(names.PLATE_POSE), desired, t0 + 1.0, t0 + 12.0)
         rms = float(np.sqrt(np.mean(err ** 2)))
-        assert len(err) > 0.6 * RATE * 11.0  # enough samples (the plant pauses while this VM stalls it)
-        # typically 0.45-0.6 mm; a stall of this VM pauses the plant while the trajectory's wall clock runs on, so
-        # the plate falls behind by the stall's worth of motion (20 mm/s x 60-90 ms) and catches up: runs with
-        # several stalls measured 1.1-1.6 mm, and a clean-clone run (ten processes on 2 cores) 3.0 mm
-        assert rms <= 4e-3, f"RMS plate error {rms * 1e3:.3f} mm"
-        # 2. /joint_states rate: every tick is one period after the previous one, and the received rate is the
-        # plant's, less its pauses: the simulated world pauses when this VM stalls the plant's process for more
-        # than 25 ms (measured here: 170-185 Hz received in loaded full runs, 192-195 Hz for a plant alone)
-        js = [(t, m) for t, m in observer.take(names.JOINT_STATES) if t > t_start + 1.0]
-        recv = np.array([t for t, _ in js])
-        rate = (len(recv) - 1) / (recv[-1] - recv[0])
-        assert rate >= 0.8 * RATE, f"/joint_states at {rate:.1f} Hz"
-        steps = np.diff(joints(js)[0])
-        on_time = np.mean(np.abs(steps - 1.0 / RATE) < 1e-4)
-        assert on_time >= 0.95, f"only {on_time:.1%} of the stamps are one period apart"
+        # measured 0.52 mm, the same on every run (processes and composed): the bound of the first graph test
+        assert rms <= 1e-3, f"RMS plate error {rms * 1e3:.3f} mm"
+        # 2. every tick of the window crossed DDS, and the stamps are one period apart
+        assert len(err) == round(11.0 * RATE) + 1, len(err)
+        steps = np.diff(joints(observer.take(names.JOINT_STATES))[0])
+        np.testing.assert_allclose(steps, 1.0 / RATE, atol=1e-9)
         # 3. a live gain change takes effect; an invalid one is refused. With the feedforward, the velocity
         # term and the integral on, kp hardly matters (the error is the encoder's); so they go first, then the
         # error of the bare P loop is measured at the graph's kp (40) and at an 80th of it.
@@ -90,8 +96,7 @@ def helix_tracking_and_live_gains(tmp_path, observer, composed):
     finally:
         codes = launcher.stop()
         recorded = recorder.stop()
-    assert launcher.exits == [], launcher.exits
-    assert all(code == 0 for code in codes.values()), codes
+    assert_clean_exit(launcher, codes)
     # 4. the bag holds what crossed DDS, and replays every message to a fresh subscriber
     with Reader(tmp_path / "bag") as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
@@ -119,9 +124,11 @@ def helix_tracking_and_live_gains(tmp_path, observer, composed):
 
 
 def motor_error_over(observer, k: int, seconds: float) -> float:
-    """RMS of theta_r - theta of motor k over the next ``seconds``, after 0.5 s for the change to act."""
-    t_from = time.time() + 0.5
-    time.sleep(0.5 + seconds)
+    """RMS of theta_r - theta of motor k over the next ``seconds`` of the graph's time, after 0.5 s for the change
+    to act.
+    """
+    t_from = last_stamp(observer) + 0.5
+    assert wait_until(lambda: last_stamp(observer) >= t_from + seconds, 20.0) is not None, "the graph stopped"
     return motor_error(observer, k, t_from, t_from + seconds)
 
 
@@ -141,9 +148,9 @@ def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40)
         time.sleep(2.0)
         delay = kill_and_wait_for_zero_volts(launcher, observer, names.APPLIED_VOLTAGE, "motor_3_pid", 2, settle=0.5)
-        # the last command was sent before the kill; 0 V must follow within the timeout of its arrival, sampled at
-        # 100 Hz (+10 ms); the plant may take that last command in a few ms late when this VM stalls its process
-        # (+10 ms: one run measured 113 ms)
+        # clock:=wall (the plant's command timeout is a wall-clock feature). The last command was sent before the
+        # kill; 0 V must follow within the timeout of its arrival, sampled at the 200 Hz state rate. Measured with
+        # both cores loaded (two busy loops and the in-process demo beside the graph), five runs: 90-102 ms
         assert delay <= timeout + 0.02, f"0 V after {delay * 1e3:.0f} ms"
         time.sleep(1.2)
         msgs = [s.message for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
@@ -177,11 +184,12 @@ def test_unreachable_reference_holds_the_last_valid_one(tmp_path, observer):
         assert len(refs) > 0
         np.testing.assert_allclose(refs, np.tile(kin.inverse(target), (len(refs), 1)), atol=1e-9)
         held = poses(observer.take(names.PLATE_POSE))[1][:, :3]
-        # holding, not heading 0.2 m away: on average at the target; single readings flicker by encoder
-        # counts (0.367 deg = 0.64 mm at an arm tip), and a VM stall of a PID process can kick the plate for a
-        # moment (8.8 mm seen in a clean-clone run)
-        assert np.abs(held.mean(axis=0) - target[:3]).max() < 1e-3, "the plate must hold still"
-        assert np.abs(held - target[:3]).max() < 15e-3
+        # holding, not heading 0.2 m away: on average at the target; single readings flicker by encoder counts
+        # (0.367 deg = 0.64 mm at an arm tip). Measured with both cores loaded (two busy loops and the in-process
+        # demo beside the graph), five runs: mean within 0.002-0.063 mm, single readings within 0.98-2.43 mm
+        print(f"held plate: mean off by {np.abs(held.mean(axis=0) - target[:3]).max() * 1e3:.3f} mm, single readings "
+              f"by up to {np.abs(held - target[:3]).max() * 1e3:.3f} mm")
+        assert np.abs(held - target[:3]).max() < 3e-3
         msgs = [s.message for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
                 if s.name.endswith("hexa_kinematics")]
         assert any("outside the workspace" in m for m in msgs), msgs[-3:]

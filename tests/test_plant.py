@@ -12,13 +12,26 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from hexa_control.plant_experiments import helix_references, measure_contact, settle_stop_drift, tool_weight, track
+from hexa_control.motor_experiments import settle_stop_drift
+from hexa_control.trajectory import Helix, HelixParams
 from hexa_description import load_ft_sensor, load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, MechanismBrokenError, PlantConfig
+from hexa_sim.plant_experiments import measure_contact, tool_weight, track
 
 KIN = HexaKinematics()
+
+
+def helix_references(plant: HexaPlant, kinematics: HexaKinematics, params: HelixParams | None = None):
+    """The helix of Fig. 14 from the home pose, sampled at the plant's step: poses (N, 6), joint references
+    (N, 6) by IK and their rates.
+    """
+    helix = Helix(plant.geometry.home_pose, params or HelixParams())
+    t = np.arange(0.0, helix.duration, plant.config.dt)
+    poses, _ = helix.sample(t)
+    refs = kinematics.inverse(poses)
+    return poses, refs, np.gradient(refs, plant.config.dt, axis=0)
 
 
 @pytest.fixture(scope="module")

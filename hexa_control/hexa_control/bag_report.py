@@ -39,6 +39,7 @@ def read_bag(path: str | Path) -> BagRun:
                names.PLATE_POSE: msg_to_pose, names.TRUE_CONTACT_FORCE: msg_to_vector}
     rows: dict[str, list] = {t: [] for t in (*convert, IMPEDANCE_TOPIC)}
     run = BagRun()
+    clock: list[tuple[float, float]] = []   # (recording time, stamp) [s] of each F/T reading
     with AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         wanted = [c for c in reader.connections if c.topic in rows or c.topic == ITERATION_TOPIC]
         for conn, t_ns, raw in reader.messages(connections=wanted):
@@ -49,8 +50,14 @@ def read_bag(path: str | Path) -> BagRun:
                 rows[conn.topic].append((t_ns * 1e-9, np.asarray(msg.data, dtype=float)))
             else:
                 rows[conn.topic].append((stamp_to_seconds(msg.header.stamp), convert[conn.topic](msg)))
+                if conn.topic == names.FT_WRENCH:
+                    clock.append((t_ns * 1e-9, rows[conn.topic][-1][0]))
     if not rows[names.FT_WRENCH]:
         raise ValueError(f"{path}: no {names.FT_WRENCH} messages, nothing to report on a contact run")
+    # the impedance (Float64MultiArray) has no header: its recording times are put on the stamps' clock (wall
+    # time on a robot, simulated time in lockstep) through the F/T readings' recording times and stamps
+    received, stamped = np.array(clock).T
+    rows[IMPEDANCE_TOPIC] = [(float(np.interp(t, received, stamped)), v) for t, v in rows[IMPEDANCE_TOPIC]]
     for topic, samples in rows.items():
         if samples:
             run.series[topic] = (np.array([s[0] for s in samples]), np.array([s[1] for s in samples]))

@@ -1,13 +1,16 @@
-"""The paper's contact experiments in-process on the PyBullet plant (Sections IV-V, Table 4, Figs. 22-25).
+"""The paper's contact experiments on the PyBullet plant (Sections IV-V, Table 4, Figs. 22-25), run as the lockstep
+sim graph in process (:class:`~.experiments.closed_loop.ClosedLoop`).
 
-The control stack is the sim graph's, without DDS: every ``period`` the hybrid supervisor (hexa_control.hybrid)
-turns x_d, FK of the encoders and the F/T reading into x_r; IK gives theta_r (rate by backward difference, as
-the kinematics node); the six motors run :class:`~.position_loop.PositionLoop` in ``continuous`` mode with the
-sim graph's gains (sim_params.yaml). The plant has backlash, friction, gravity and the F/T sensor's noise on.
+The control stack is the sim graph's: the trajectory plays the touch, the hybrid supervisor (hexa_control.hybrid)
+turns x_d, FK of the encoders and the F/T reading into x_r, the kinematics' IK gives theta_r and the six motor
+controllers run the sim graph's gains (sim_params.yaml). The plant has backlash, friction, gravity and the F/T
+sensor's noise on; it is tared at rest at SETTLE s (the paper's "SET ZERO POINT").
 
-A touch trial (Fig. 10): the plant is reset to home, held 0.3 s, the F/T sensor tared ("SET ZERO POINT"); then
-x_d holds home ``hold`` s, moves ``depth`` down in ``descent`` s (minimum jerk) and dwells ``dwell`` s. The
-obstacle is ``environment``: its height and stiffness are the simulator's secret.
+A touch trial (Fig. 10): x_d holds home, moves ``depth`` down in one segment (minimum jerk) and dwells one segment;
+the supervisor frames it as a learning trial on the step stamps (``trial_start``, ``trial_duration``,
+``trial_period``). Repeated, the trajectory goes back home and rests before the next: the robot is not reset
+between trials, as the real one is not. The obstacle is ``environment``: its height and stiffness are the
+simulator's secret.
 """
 from __future__ import annotations
 
@@ -15,66 +18,79 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-import yaml
 from scipy.spatial.transform import Rotation
 
+from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
-from hexa_msgs_py.graph import load_graph
+from hexa_msgs_py.spec import to_values
 from hexa_sim.environment import Environment
-from hexa_sim.plant import HexaPlant, PlantConfig
+from hexa_sim.plant_params import PlantParams
 
-from .hybrid import HybridSupervisor, SupervisorParams
+from .experiments.closed_loop import ClosedLoop
+from .hybrid import SupervisorParams
 from .ilc import IlcParams, IterationLog
-from .impedance import impedance_defaults
-from .pid import PidParams
-from .position_loop import LoopParams, PositionLoop
+from .impedance import ImpedanceParams, impedance_defaults
 from .safety import SafetyParams
-from .trajectory import PointToPoint
 
-__all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "graph_gains", "run_ilc", "run_slope",
-           "run_trial"]
+__all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
+           "run_slope", "trial_run"]
 
 SETTLE = 0.3  # [s] at home before the tare
 Z_FORCE = (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # the touch and the slope: z force-controlled, the rest position
 
 
-def graph_gains() -> list[PidParams]:
-    """The six motor PIDs' parameters of the sim graph (its sim_params.yaml): the same numbers as the nodes."""
-    params = yaml.safe_load(load_graph("sim").params_file.read_text())
-    return [PidParams(**params[f"motor_{i}_pid"]["ros__parameters"]) for i in range(1, 7)]
-
-
 @dataclass(frozen=True)
 class TouchTrial:
-    """x_d of one trial: ``hold`` [s] at home, then minimum-jerk moves of ``segment`` [s] each through ``moves``
-    (offsets [m, rad] from home, one per move), then ``dwell`` [s]. The default is the touch of Fig. 10: 14 mm
-    down along -z of {O} in 2 s. The trajectory node's point_to_point mode plays the same path.
+    """x_d of a trial, as the trajectory node plays it (point_to_point from home, ``segment`` [s] per move): the
+    ``moves`` (offsets [m, rad] from home), then one segment dwelling at the last. A trial runs from ``hold`` [s]
+    before the first move to the end of the dwell; the first move starts at ``start_delay`` [s]. Repeated, the path
+    goes back home in one segment and rests there one segment: a trial every :attr:`period`. The default is the
+    touch of Fig. 10: 14 mm down along -z of {O} in 2 s.
     """
 
     moves: tuple[tuple[float, ...], ...] = ((0.0, 0.0, -0.014, 0.0, 0.0, 0.0),)
     hold: float = 0.5
     segment: float = 2.0
-    dwell: float = 2.5
+    start_delay: float = 1.0
 
     @property
     def duration(self) -> float:
-        return self.hold + self.segment * len(self.moves) + self.dwell
+        return self.hold + self.segment * (len(self.moves) + 1)
 
-    def waypoints(self, home: np.ndarray) -> np.ndarray:
-        """The poses the moves go through (K, 6) [m, rad]."""
-        return np.asarray(home, dtype=float) + np.asarray(self.moves, dtype=float)
+    @property
+    def period(self) -> float:
+        """[s] from one trial to the next when repeated: the moves, the dwell, back home, the rest."""
+        return self.segment * (len(self.moves) + 3)
 
-    def desired(self, home: np.ndarray, t: np.ndarray) -> np.ndarray:
-        return PointToPoint(home, self.waypoints(home), self.segment).sample(np.asarray(t) - self.hold)[0]
+    def start(self, k: int) -> float:
+        """When trial ``k`` (0-based) starts [s]."""
+        return self.start_delay - self.hold + k * self.period
+
+    def waypoints(self, home: np.ndarray, repeat: bool = False) -> np.ndarray:
+        """The poses the trajectory goes through (K, 6) [m, rad]: the moves and the dwell (and, repeated, home and
+        the rest there).
+        """
+        home = np.asarray(home, dtype=float)
+        points = home + np.asarray(self.moves, dtype=float)
+        return np.vstack([points, points[-1:]] + ([home, home] if repeat else []))
+
+    def parameters(self, home: np.ndarray, trials: int) -> dict[str, dict]:
+        """The trajectory's, the supervisor's schedule and the plant's tare for ``trials`` trials."""
+        repeat = trials > 1
+        return {"hexa_trajectory": {"mode": "point_to_point", "segment_time": self.segment, "loop": repeat,
+                                    "start_delay": self.start_delay,
+                                    "waypoints": self.waypoints(home, repeat).ravel().tolist()},
+                "hexa_supervisor": {"trial_start": self.start(0), "trial_duration": self.duration,
+                                    "trial_period": self.period if repeat else 0.0},
+                "hexa_plant": {"tare_time": SETTLE}}
 
 
 @dataclass(frozen=True)
 class ContactSetup:
-    """Everything a contact run needs but the impedance: the trial, the obstacle, the rates and the plant."""
+    """Everything a contact run needs but the impedance: the trial, the obstacle and the supervisor's settings."""
 
     trial: TouchTrial = field(default_factory=TouchTrial)
     environment: Environment = field(default_factory=lambda: Environment(kind="flat", height=-0.337))
-    control_rate_hz: float = 200.0
     # the first trials press hard, as the paper's did (~15 N, more from B_d = K_d = 5): the collision threshold sits
     # at half the HEX-E's 200 N range, not at the supervisor's default
     safety: SafetyParams = field(default_factory=lambda: SafetyParams(collision_force=100.0))
@@ -82,10 +98,21 @@ class ContactSetup:
     ft_noise_scale: float = 1.0
 
 
+def contact_parameters(setup: ContactSetup, impedance: ImpedanceParams, ilc: IlcParams,
+                       trials: int) -> dict[str, dict]:
+    """The sim graph's parameters ({node: {name: value}}) of ``trials`` trials of ``setup``."""
+    params = setup.trial.parameters(load_geometry().home_pose, trials)
+    params["hexa_plant"] |= PlantParams.environment_values(setup.environment) | {
+        "ft_noise_scale": setup.ft_noise_scale}
+    params["hexa_supervisor"] |= (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
+                                  | to_values(setup.supervisor))
+    return params
+
+
 @dataclass(frozen=True)
 class TrialRun:
-    """One trial, per control instant: time [s], x_d, x_c (FK), x_r, the true plate pose (N, 6); the F/T force on
-    the plate in {O} and the true contact force (N, 3) [N]; the F/T torque (N, 3) [N m]; B_d and K_d of z.
+    """One trial, per control tick: time [s] from its start, x_d, x_c (FK), x_r, the true plate pose (N, 6); the F/T
+    force on the plate in {O} and the true contact force (N, 3) [N]; the F/T torque (N, 3) [N m]; B_d and K_d of z.
     """
 
     time: np.ndarray
@@ -100,46 +127,15 @@ class TrialRun:
     stiffness: np.ndarray
 
 
-def run_trial(plant: HexaPlant, supervisor: HybridSupervisor, kinematics: HexaKinematics, setup: ContactSetup,
-              desired: np.ndarray, gains: list[PidParams]) -> TrialRun:
-    """Reset the plant, tare, and run the supervisor on x_d (N, 6), one row per control period."""
-    plant.reset()
-    period = 1.0 / setup.control_rate_hz
-    substeps = round(period / plant.config.dt)
-    loops = [PositionLoop(replace(g, rate_hz=setup.control_rate_hz), LoopParams(mode="continuous")) for g in gains]
-    home = np.asarray(plant.geometry.home_pose, dtype=float)
-    theta_home = kinematics.inverse(home)
-    t_sim = 0.0
-    for _ in range(round(SETTLE / period)):
-        enc = plant.encoder()
-        plant.step([lp.update(t_sim, theta_home[i], enc[i], period, 0.0) for i, lp in enumerate(loops)], substeps)
-        t_sim += period
-    plant.tare()
-    n = len(desired)
-    cur, ref, true_pose = (np.empty((n, 6)) for _ in range(3))
-    force, torque, true_force = (np.empty((n, 3)) for _ in range(3))
-    damping, stiffness = np.empty(n), np.empty(n)
-    x_c, theta_prev = home.copy(), theta_home
-    supervisor.trial_duration = n * period
-    for k in range(n):
-        enc = plant.encoder()
-        x_c = kinematics.forward(enc, guess=x_c)
-        wrench = plant.ft_reading()
-        x_r = supervisor.step(desired[k], x_c, wrench, period)
-        theta_r = kinematics.inverse(x_r)
-        rate = (theta_r - theta_prev) / period
-        theta_prev = theta_r
-        volt = [lp.update(t_sim, theta_r[i], enc[i], period, rate[i]) for i, lp in enumerate(loops)]
-        cur[k], ref[k], true_pose[k] = x_c, x_r, plant.plate_pose()
-        rot = Rotation.from_euler("ZYX", x_c[3:]).as_matrix()  # the F/T wrench in {O}, as the supervisor sees it
-        force[k], torque[k] = rot @ wrench[:3], rot @ wrench[3:]
-        true_force[k] = plant.contact_force()
-        damping[k], stiffness[k] = supervisor.admittance.damping[2], supervisor.admittance.stiffness[2]
-        plant.step(volt, substeps)
-        t_sim += period
-    return TrialRun(time=np.arange(n) * period, desired=np.asarray(desired), current=cur, reference=ref,
-                    true_pose=true_pose, force=force, torque=torque, true_force=true_force, damping=damping,
-                    stiffness=stiffness)
+def trial_run(loop: ClosedLoop, start: float, end: float) -> TrialRun:
+    """The ticks of ``loop`` stamped in [start, end) [s] as a trial."""
+    tr = loop.trace.arrays(start, end)
+    rot = Rotation.from_euler("ZYX", tr["current"][:, 3:]).as_matrix()  # the F/T wrench in {O}, as the supervisor
+    return TrialRun(time=tr["time"] - start, desired=tr["desired"], current=tr["current"],
+                    reference=tr["reference"], true_pose=tr["true_pose"],
+                    force=np.einsum("nij,nj->ni", rot, tr["wrench"][:, :3]),
+                    torque=np.einsum("nij,nj->ni", rot, tr["wrench"][:, 3:]), true_force=tr["true_force"],
+                    damping=tr["damping"][:, 2], stiffness=tr["stiffness"][:, 2])
 
 
 @dataclass(frozen=True)
@@ -151,8 +147,10 @@ class IlcRun:
     wall_time: float
 
 
-def _plant_config(setup: ContactSetup) -> PlantConfig:
-    return PlantConfig(environment=setup.environment, ft_noise_scale=setup.ft_noise_scale)
+def z_impedance(kinematics: HexaKinematics, damping: float, stiffness: float, **values) -> ImpedanceParams:
+    """The impedance of the touch: z force-controlled with B_d, K_d [SI]; the other axes' defaults."""
+    return impedance_defaults(kinematics, damping=(1000.0, 1000.0, damping, 1.0, 1.0, 1.0),
+                              stiffness=(1000.0, 1000.0, stiffness, 1.0, 1.0, 1.0), selection=Z_FORCE, **values)
 
 
 def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, setup: ContactSetup | None = None,
@@ -162,25 +160,17 @@ def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, 
     """
     setup = setup or ContactSetup()
     kin = kinematics or HexaKinematics()
-    gains = graph_gains()
-    b0 = 1000.0 * initial
-    imp = impedance_defaults(kin, damping=(1000.0, 1000.0, b0, 1.0, 1.0, 1.0),
-                             stiffness=(1000.0, 1000.0, b0, 1.0, 1.0, 1.0), selection=Z_FORCE)
-    sup = HybridSupervisor(imp, setup.safety, ilc or IlcParams(), lambda pose: kin.inverse(pose, valid_mask=True)[1],
-                           setup.supervisor)
-    t = np.arange(0.0, setup.trial.duration, 1.0 / setup.control_rate_hz)
-    logs, traces = [], {}
+    imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial)
     start = time.perf_counter()
-    with HexaPlant(_plant_config(setup)) as plant:
-        desired = setup.trial.desired(plant.geometry.home_pose, t)
-        for k in range(1, iterations + 1):
-            run = run_trial(plant, sup, kin, setup, desired, gains)
-            logs.append(sup.end_trial())
-            if k in keep:
-                traces[k] = run
-            if progress is not None:
-                progress(k)
-    return IlcRun(logs=logs, traces=traces, wall_time=time.perf_counter() - start)
+    loop = ClosedLoop.of(contact_parameters(setup, imp, ilc or IlcParams(), iterations))
+    while len(loop.trials) < iterations:
+        done = len(loop.trials)
+        loop.step()
+        if progress is not None and len(loop.trials) > done:
+            progress(len(loop.trials))
+    trials = loop.trials[:iterations]
+    traces = {k: trial_run(loop, trials[k - 1].start, trials[k - 1].end) for k in keep if k <= iterations}
+    return IlcRun(logs=[t.log for t in trials], traces=traces, wall_time=time.perf_counter() - start)
 
 
 @dataclass(frozen=True)
@@ -199,7 +189,7 @@ class SlopeRun:
 
 
 SLOPE_TRIAL = TouchTrial(moves=((0.0, 0.0, -0.014, 0.0, 0.0, 0.0), (0.03, 0.0, -0.014, 0.0, 0.0, 0.0),
-                                (0.0, 0.0, -0.014, 0.0, 0.0, 0.0)), segment=2.5, dwell=1.0)
+                                (0.0, 0.0, -0.014, 0.0, 0.0, 0.0)), segment=2.5)
 SLOPE = Environment(kind="slope", height=-0.337, slope=0.1)
 
 
@@ -209,18 +199,14 @@ def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setu
     plate), slide 30 mm along +x and back with x, y and the orientation position-controlled; learning off.
     """
     setup = setup or ContactSetup(trial=SLOPE_TRIAL, environment=SLOPE)
+    setup = replace(setup, supervisor=replace(setup.supervisor, learning=False))
     kin = kinematics or HexaKinematics()
-    imp = impedance_defaults(kin, damping=(1000.0, 1000.0, damping, 1.0, 1.0, 1.0),
-                             stiffness=(1000.0, 1000.0, stiffness, 1.0, 1.0, 1.0), selection=Z_FORCE,
-                             force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
-    sup = HybridSupervisor(imp, setup.safety, IlcParams(), lambda pose: kin.inverse(pose, valid_mask=True)[1],
-                           replace(setup.supervisor, learning=False))
+    imp = z_impedance(kin, damping, stiffness, force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
     trial = setup.trial
-    t = np.arange(0.0, trial.duration, 1.0 / setup.control_rate_hz)
-    with HexaPlant(_plant_config(setup)) as plant:
-        desired = trial.desired(plant.geometry.home_pose, t)
-        run = run_trial(plant, sup, kin, setup, desired, graph_gains())
-    sliding = (t >= trial.hold + trial.segment) & (t <= trial.duration - trial.dwell)
+    loop = ClosedLoop.of(contact_parameters(setup, imp, IlcParams(), 1))
+    loop.run(trial.start(0) + trial.duration)
+    run = trial_run(loop, trial.start(0), trial.start(0) + trial.duration)
+    sliding = (run.time >= trial.hold + trial.segment) & (run.time <= trial.duration - trial.segment)
     err = run.current[sliding, :2] - run.desired[sliding, :2]
     return SlopeRun(run=run, max_force=float(np.abs(run.force[sliding]).max()),
                     max_torque=float(np.abs(run.torque[sliding]).max()),

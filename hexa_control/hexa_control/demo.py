@@ -24,16 +24,21 @@ from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import load_graph, override
 from hexa_msgs_py.probe import Probe
+from hexa_sim import plant_experiments as exp
 from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, PlantConfig
 
-from . import plant_experiments as exp
 from .bag_report import read_bag, write_bag_report
 from .cli.experiment import run_contact, run_position
 from .contact_graph import run_contact_graph
 from .contact_study import format_contact_tables
+from .ilc import IlcParams
+from .motor_experiments import settle_stop_drift
 from .position_study import PAPER_TABLE3, format_tables
 from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
+from .supervisor_runtime import iteration_values
+
+GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the learning run through the graph
 
 
 def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]:
@@ -100,8 +105,8 @@ def run_plant_experiments(report_dir: Path) -> None:
         contacts[k] = points
         print(f"flat obstacle, asked {k:.0f} N/m: measured " +
               ", ".join(f"{p.stiffness:.0f}" for p in points) + " N/m (force / penetration at 2-5 mm)")
-    on = exp.settle_stop_drift(PlantConfig(ft_noise_scale=0.0), kinematics=kin)
-    off = exp.settle_stop_drift(PlantConfig(ft_noise_scale=0.0, gravity=False, backlash=0.0, friction_torque=0.0),
+    on = settle_stop_drift(PlantConfig(ft_noise_scale=0.0), kinematics=kin)
+    off = settle_stop_drift(PlantConfig(ft_noise_scale=0.0, gravity=False, backlash=0.0, friction_torque=0.0),
                                 kinematics=kin)
     print(f"motor 3 stopped at its target (normal PID): drifts {on.max_drift_counts:.1f} encoder counts with "
           f"gravity, backlash, friction and coupling; {off.max_drift_counts:.1f} with them off")
@@ -112,7 +117,7 @@ def run_plant_experiments(report_dir: Path) -> None:
 
 
 def write_index(folder: Path, helix: tuple[float, float], position: dict, contact: dict, graph_trials: list,
-                wall: float) -> Path:
+                differing: list[int], wall: float) -> Path:
     """report/index.md: the tables (ours beside the paper's) and the figures of this run."""
     study = position["study"]
     table3 = study.helix
@@ -125,6 +130,8 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
     trials = "\n".join(f"{t.get('iteration')}: B_d {float(t['damping']):.1f} -> {float(t['next_damping']):.1f} N s/m, "
                        f"K_d {float(t['stiffness']):.1f} -> {float(t['next_stiffness']):.1f} N/m, peak "
                        f"{float(t['peak_force']):.2f} N, final {float(t['final_force']):.3f} N" for t in graph_trials)
+    agreement = ("its iteration logs equal the in-process run's, value for value" if not differing else
+                 f"its iteration logs DIFFER from the in-process run's in trials {differing}")
     figures = ["helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png", "position_sysid.png",
                "position_steps.png", "position_helix.png", "ilc_force.png", "ilc_parameters.png", "slope.png",
                "bag_contact.png"]
@@ -157,8 +164,8 @@ paper:
 {format_contact_tables(contact["study"])}
 ```
 
-Learning trials through the node graph (normalised law; recorded in `contact_bag/`, figures by
-`hexa report report/contact_bag`):
+The {GRAPH_SET[0]} law from B_d^1 = K_d^1 = {GRAPH_SET[1]:g} through the lockstep node graph (recorded in
+`contact_bag/`, figures by `hexa report report/contact_bag`); {agreement}:
 ```
 {trials}
 ```
@@ -195,10 +202,17 @@ def main(argv: list[str] | None = None) -> None:
     bag = args.report / "contact_bag"
     if bag.exists():
         shutil.rmtree(bag)
-    graph_trials = run_contact_graph(bag)
+    local = contact["study"].ilc[GRAPH_SET]
+    print(f"the {GRAPH_SET[0]} law's learning from B_d^1 = K_d^1 = {GRAPH_SET[1]:g} through the lockstep node graph "
+          f"({len(local.logs)} trials) ...", flush=True)
+    graph_trials = run_contact_graph(bag, GRAPH_SET[1], IlcParams(law=GRAPH_SET[0]), trials=len(local.logs))
+    in_process = [{k: str(v) for k, v in iteration_values(log).items()} for log in local.logs]
+    differing = [k + 1 for k, (a, b) in enumerate(zip(graph_trials, in_process, strict=True)) if a != b]
+    print("the graph's iteration logs equal the in-process ones, value for value" if not differing else
+          f"the graph's iteration logs differ from the in-process ones in trials {differing}")
     for f in write_bag_report(read_bag(bag), args.report):
         print(f"report: {f.resolve()}")
-    index = write_index(args.report, helix, position, contact, graph_trials, time.monotonic() - t0)
+    index = write_index(args.report, helix, position, contact, graph_trials, differing, time.monotonic() - t0)
     print(f"report: {index.resolve()}  ({(time.monotonic() - t0) / 60:.1f} min)")
 
 

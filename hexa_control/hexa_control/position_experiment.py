@@ -1,11 +1,10 @@
-"""The paper's position-control experiment (Section V.A, Figs. 14 and 16-21, Table 3), in-process on the PyBullet
-plant with backlash, gravity and the arms' coupling on.
+"""The paper's position-control experiment (Section V.A, Figs. 14 and 16-21, Table 3) on the PyBullet plant with
+backlash, gravity and the arms' coupling on.
 
-The six motors run :class:`~.position_loop.PositionLoop` (the code of the motor PID nodes) at the graph's control
-rate on the encoders, against joint references that come as the sim graph's do: IK of the helix at the trajectory
-rate, with the backward-difference velocity of the kinematics node, extrapolated to each control instant. Errors
-are judged as the paper's figures show them, on the motor angles the encoders measure (degrees); the true rotor
-and arm angles are kept too.
+It runs the lockstep sim graph in process (:class:`~.experiments.closed_loop.ClosedLoop`): the trajectory's helix,
+the supervisor (no force axis: x_r = x_d within its speed limits), the kinematics' IK and the six motor controllers
+in one PID mode, every tick. Errors are judged as the paper's figures show them, on the motor angles the encoders
+measure (degrees), against IK of x_d; the true rotor and arm angles are kept too.
 """
 from __future__ import annotations
 
@@ -15,31 +14,27 @@ import numpy as np
 
 from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
-from hexa_sim.plant import HexaPlant, PlantConfig
+from hexa_msgs_py.spec import to_values
 
+from .experiments.closed_loop import ClosedLoop
 from .pid import PidParams
-from .position_loop import MODES, LoopParams, PositionLoop, encoder_defaults, extrapolate
+from .position_loop import MODES, LoopParams, encoder_defaults
 from .trajectory import Helix, HelixParams
 
-__all__ = ["ErrorTable", "HelixRun", "PositionExperiment", "error_table", "run_helix"]
-
-PHASES = ("tracking", "driving", "stopped")
+__all__ = ["ErrorTable", "HelixRun", "PositionExperiment", "error_table", "helix_parameters", "run_helix"]
 
 
 @dataclass(frozen=True)
 class PositionExperiment:
     """What the helix experiment runs: the helix (larger than the sim graph's demo helix, to use the arms' range
-    as the paper's Fig. 14 does), the graph's rates, the plant (disturbances on; F/T noise off: no force here) and
-    the time held at home before the helix starts [s] (a stopped settle_stop motor slides under gravity meanwhile:
-    the gearbox friction is below an arm's static load).
+    as the paper's Fig. 14 does), the time held at home before it starts [s] (a stopped settle_stop motor slides
+    under gravity meanwhile: the gearbox friction is below an arm's static load) and the plant node's parameters
+    (disturbances on; F/T noise off: no force here). The rates are the sim graph's: 200 Hz control, 1 kHz physics.
     """
 
     helix: HelixParams = field(default_factory=lambda: HelixParams(radius=0.04, rise=0.03, period=8.0, turns=1.0))
-    control_rate_hz: float = 200.0
-    reference_rate_hz: float = 50.0
     hold: float = 0.5
-    plant: PlantConfig = field(default_factory=lambda: PlantConfig(ft_noise_scale=0.0))
-
+    plant: dict = field(default_factory=lambda: {"ft_noise_scale": 0.0})
 
 @dataclass(frozen=True)
 class ErrorTable:
@@ -64,8 +59,9 @@ def error_table(desired: np.ndarray, actual: np.ndarray) -> ErrorTable:
 
 @dataclass(frozen=True)
 class HelixRun:
-    """One helix: per control instant (N,) [s] the desired joint angles and the encoder, true rotor and arm angles
-    (N, 6) [rad], the voltages [V] and each loop's phase (index into PHASES); ``start``/``end`` bound the helix.
+    """One helix: per control tick (N,) [s] the desired joint angles (IK of x_d) and the encoder, true rotor and arm
+    angles (N, 6) [rad], the commands [V] and each loop's phase (index into position_loop.PHASES); ``start``/``end``
+    bound the helix.
     A run through the node graph has only what crosses DDS (rotor, arm, voltage, phase None).
     """
 
@@ -88,15 +84,15 @@ class HelixRun:
         return error_table(self.desired[on], getattr(self, signal)[on])
 
 
-def _references(helix: Helix, start: float, rate: float, end: float, kin: HexaKinematics):
-    """Reference stamps [s], joint references (M, 6) [rad] and their backward-difference rates, as the trajectory
-    and kinematics nodes publish them (at home before ``start``).
-    """
-    stamps = np.arange(0.0, end, 1.0 / rate)
-    poses, _ = helix.sample(stamps - start)
-    refs = kin.inverse(poses)
-    rates = np.vstack([np.zeros((1, 6)), np.diff(refs, axis=0) * rate])
-    return stamps, refs, rates
+def helix_parameters(mode: str, gains: list[PidParams], loop: LoopParams,
+                     experiment: PositionExperiment) -> dict[str, dict]:
+    """The sim graph's parameters ({node: {name: value}}) of the helix with all six motors in ``mode``."""
+    exp = experiment
+    params = {"hexa_plant": dict(exp.plant),
+              "hexa_trajectory": {"mode": "helix", "start_delay": exp.hold, **to_values(exp.helix)}}
+    for i, gain in enumerate(gains):
+        params[f"motor_{i + 1}_pid"] = to_values(gain) | to_values(replace(loop, mode=mode))
+    return params
 
 
 def run_helix(mode: str, gains: list[PidParams] | None = None, loop: LoopParams | None = None,
@@ -111,29 +107,11 @@ def run_helix(mode: str, gains: list[PidParams] | None = None, loop: LoopParams 
     motors = load_motors()
     if gains is None:
         gains = [PidParams.from_gains(m.pid, kff=m.model.a / m.model.c) for m in motors.motors]
-    loop = replace(loop or LoopParams(**encoder_defaults(motors.encoder_resolution)), mode=mode)
-    loops = [PositionLoop(g, loop) for g in gains]
-    with HexaPlant(exp.plant) as plant:
-        substeps = round(1.0 / (exp.control_rate_hz * plant.config.dt))
-        period = substeps * plant.config.dt
-        helix = Helix(plant.geometry.home_pose, exp.helix)
-        end = exp.hold + helix.duration + 0.5
-        r_stamps, refs, r_rates = _references(helix, exp.hold, exp.reference_rate_hz, end, kin)
-        t = np.arange(0.0, end, period)
-        desired = kin.inverse(helix.sample(t - exp.hold)[0])
-        n = len(t)
-        enc, rotor, arm, volt = (np.empty((n, 6)) for _ in range(4))
-        phase = np.empty((n, 6), dtype=np.int8)
-        j = 0
-        for k in range(n):
-            while j + 1 < len(r_stamps) and r_stamps[j + 1] <= t[k] + 1e-9:
-                j += 1
-            enc[k], rotor[k], arm[k] = plant.encoder(), plant.rotor_angle, plant.arm_angle
-            for i, lp in enumerate(loops):
-                ref = extrapolate(refs[j, i], r_rates[j, i], r_stamps[j], t[k], gains[i].reference_timeout)
-                volt[k, i] = lp.update(t[k], ref, enc[k, i], period, r_rates[j, i])
-                phase[k, i] = PHASES.index(lp.phase)
-            plant.step(volt[k], substeps)
-    return HelixRun(mode=mode, time=t, desired=desired, encoder=enc, rotor=rotor, arm=arm, voltage=volt,
-                    phase=phase, start=exp.hold, end=exp.hold + helix.duration,
-                    loops=tuple(lp.loops for lp in loops), corrections=tuple(lp.corrections for lp in loops))
+    loop = loop or LoopParams(**encoder_defaults(motors.encoder_resolution))
+    closed = ClosedLoop.of(helix_parameters(mode, gains, loop, exp))
+    duration = Helix(np.zeros(6), exp.helix).duration
+    tr = closed.run(exp.hold + duration + 0.5).arrays()
+    return HelixRun(mode=mode, time=tr["time"], desired=kin.inverse(tr["desired"]), encoder=tr["position"],
+                    rotor=tr["rotor"], arm=tr["arm"], voltage=tr["command"], phase=tr["phase"], start=exp.hold,
+                    end=exp.hold + duration, loops=tuple(c.loop.loops for c in closed.motors),
+                    corrections=tuple(c.loop.corrections for c in closed.motors))

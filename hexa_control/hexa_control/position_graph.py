@@ -1,63 +1,60 @@
-"""The helix experiment through the node graph: ``hexa launch sim`` (PyBullet plant, kinematics, six motor PID
-nodes in one mode, trajectory) with the experiment's helix and gains, judged on what crosses DDS: /joint_states
-(the encoders) against /joint_reference (the IK of the helix), interpolated at the state stamps.
+"""The helix experiment through the node graph: the lockstep sim graph (PyBullet plant, kinematics, six motor PID
+nodes in one mode, supervisor, trajectory) launched with the experiment's parameters, judged on what crosses DDS:
+/joint_states (the encoders) against IK of /pose_desired (x_d) at the same stamps. It computes what
+:func:`~.position_experiment.run_helix` computes in process, value for value.
 """
 from __future__ import annotations
 
 import tempfile
 import time
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
+from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
-from hexa_msgs_py.graph import load_graph, override
+from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_ns
 from hexa_msgs_py.probe import Probe
 
+from .experiments.closed_loop import experiment_graph
 from .pid import PidParams
-from .position_experiment import HelixRun, PositionExperiment
+from .position_experiment import HelixRun, PositionExperiment, helix_parameters
 from .position_loop import LoopParams
-from .report import joint_series, pose_series, resample
 from .trajectory import Helix
 
 __all__ = ["run_helix_graph"]
 
 
 def run_helix_graph(mode: str, gains: list[PidParams], loop: LoopParams, experiment: PositionExperiment | None = None,
-                    start_delay: float = 2.5, timeout: float = 60.0) -> HelixRun:
-    """Track the experiment's helix through the sim graph with every PID node in ``mode``. The trajectory holds home
-    for ``start_delay`` [s] once the graph is up (the PIDs first pull the arms back from where they sank while
-    unpowered). Returns the run on the state stamps (rotor, arm, voltage and phase are not on DDS: None).
+                    composed: bool = False, timeout: float = 120.0) -> HelixRun:
+    """Track the experiment's helix through the launched lockstep sim graph with every PID node in ``mode``; the run
+    on the stamps the probe received both the state and x_d of (rotor, arm, voltage and phase are not on DDS:
+    None). RuntimeError when the graph does not reach the helix's end within ``timeout`` [s].
     """
     exp = experiment or PositionExperiment()
-    helix = exp.helix
-    params = {"hexa_trajectory": {"radius": helix.radius, "rise": helix.rise, "period": helix.period,
-                                  "turns": helix.turns, "ramp": helix.ramp, "start_delay": start_delay,
-                                  "rate_hz": exp.reference_rate_hz}}
-    loop_params = asdict(loop) | {"mode": mode}
-    for i, g in enumerate(gains):
-        params[f"motor_{i + 1}_pid"] = {"kp": g.kp, "ki": g.ki, "kd": g.kd, "kff": g.kff,
-                                        "rate_hz": exp.control_rate_hz, **loop_params}
-    probe = Probe({names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState,
-                   names.POSE_DESIRED: PoseStamped})
-    duration = Helix(np.zeros(6), helix).duration
+    duration = Helix(np.zeros(6), exp.helix).duration
+    seconds = exp.hold + duration + 0.5
+    probe = Probe({names.JOINT_STATES: JointState, names.POSE_DESIRED: PoseStamped}, depth=100_000)
+    last = lambda: max((stamp_to_ns(m.header.stamp) for _, m in probe.take(names.JOINT_STATES)), default=-1)  # noqa
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            with Launcher(override(load_graph("sim", {"clock": "wall"}), Path(tmp), params), echo=lambda line: None):
-                if not probe.wait_for(names.POSE_DESIRED, 1, timeout=timeout):
-                    raise RuntimeError("the sim graph's trajectory did not start")
-                time.sleep(start_delay + duration + 0.5)
-        t_des, _ = pose_series(probe.take(names.POSE_DESIRED))
-        t_js, js = joint_series(probe.take(names.JOINT_STATES))
-        t_ref, ref = joint_series(probe.take(names.JOINT_REFERENCE))
+            graph = experiment_graph(Path(tmp), helix_parameters(mode, gains, loop, exp))
+            with Launcher(graph, composed=composed, echo=lambda line: None):
+                deadline = time.monotonic() + timeout
+                while last() < seconds * 1e9 and time.monotonic() < deadline:
+                    time.sleep(0.1)
+        states = {stamp_to_ns(m.header.stamp): msg_to_joints(m)[0] for _, m in probe.take(names.JOINT_STATES)}
+        desired = {stamp_to_ns(m.header.stamp): msg_to_pose(m) for _, m in probe.take(names.POSE_DESIRED)}
     finally:
         probe.close()
-    start = t_des[0] + start_delay
-    keep = (t_js >= t_ref[0]) & (t_js <= t_ref[-1])
-    t = t_js[keep] - start
-    return HelixRun(mode=mode, time=t, desired=resample(t_js[keep], t_ref, ref), encoder=js[keep], rotor=None,
-                    arm=None, voltage=None, phase=None, start=0.0, end=duration, loops=(), corrections=())
+    stamps = sorted(s for s in set(states) & set(desired) if s < seconds * 1e9)
+    if not stamps or stamps[-1] < (exp.hold + duration) * 1e9:
+        raise RuntimeError(f"the sim graph did not reach the helix's end ({exp.hold + duration} s of simulated "
+                           f"time) within {timeout} s")
+    return HelixRun(mode=mode, time=np.array(stamps) * 1e-9,
+                    desired=HexaKinematics().inverse(np.array([desired[s] for s in stamps])),
+                    encoder=np.array([states[s] for s in stamps]), rotor=None, arm=None, voltage=None, phase=None,
+                    start=exp.hold, end=exp.hold + duration, loops=(), corrections=())

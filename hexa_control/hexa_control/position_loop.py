@@ -27,9 +27,10 @@ from hexa_msgs_py.spec import spec
 
 from .pid import Pid, PidParams
 
-__all__ = ["MODES", "LoopParams", "LoopState", "PositionLoop", "encoder_defaults", "extrapolate"]
+__all__ = ["MODES", "PHASES", "LoopParams", "LoopState", "PositionLoop", "encoder_defaults", "extrapolate"]
 
 MODES = ("continuous", "settle_stop", "double_loop")
+PHASES = ("tracking", "driving", "stopped")   # PositionLoop.phase
 
 
 @dataclass(frozen=True)

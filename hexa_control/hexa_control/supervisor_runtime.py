@@ -24,12 +24,12 @@ from hexa_msgs_py import names
 from hexa_msgs_py.spec import from_values, spec
 
 from .hybrid import HybridSupervisor, SupervisorParams
-from .ilc import IlcParams
+from .ilc import IlcParams, IterationLog
 from .impedance import ImpedanceParams, impedance_defaults
 from .safety import SafetyParams
 
 __all__ = ["OK", "WARN", "ERROR", "DEFAULT_DT", "SupervisorNodeParams", "TrialResult", "SupervisorRuntime",
-           "impedance_overrides"]
+           "impedance_overrides", "iteration_values"]
 
 OK, WARN, ERROR = 0, 1, 2
 DEFAULT_DT = 0.005   # [s] dt of the first step after a (re)start: the sim graph's control period
@@ -55,13 +55,26 @@ def impedance_overrides(kinematics: HexaKinematics) -> dict:
     return {"mass": impedance_defaults(kinematics).mass}
 
 
+def iteration_values(log: IterationLog) -> dict:
+    """What the node reports of an iteration (~/iteration, the ~/stop_learning answer): the z axis's figures."""
+    return {"iteration": log.iteration, "damping": log.damping[2], "stiffness": log.stiffness[2],
+            "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
+            "peak_force": log.peak_force[2], "final_force": log.final_force[2],
+            "position_error": log.position_error[2], "contact_samples": log.contact, "notes": "; ".join(log.notes)}
+
+
 @dataclass(frozen=True)
 class TrialResult:
-    """What ending a trial gave: ``values`` of the iteration log (the z axis; None when nothing was learnt)."""
+    """What ending a trial gave: ``values`` of the iteration ``log`` (the z axis; None when nothing was learnt),
+    and the step stamps [s] it ran from and to.
+    """
 
     success: bool
     message: str
     values: dict | None = None
+    log: IterationLog | None = None
+    start: float | None = None
+    end: float | None = None
 
 
 class SupervisorRuntime:
@@ -187,16 +200,12 @@ class SupervisorRuntime:
     def stop_trial(self, now: float) -> TrialResult:
         if self.trial_started is None:
             return TrialResult(False, "no trial running: call ~/start_learning first")
-        self.core.trial_duration = now - self.trial_started
+        start, self.core.trial_duration = self.trial_started, now - self.trial_started
         log = self.core.end_trial(restart=False)   # the robot goes on from where it is
         self.trial_started = None
         self.core.params = replace(self.core.params, learning=False)
         if log is None:
-            return TrialResult(True, "trial ended; learning is off: nothing learnt")
-        values = {"iteration": log.iteration, "damping": log.damping[2], "stiffness": log.stiffness[2],
-                  "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
-                  "peak_force": log.peak_force[2], "final_force": log.final_force[2],
-                  "position_error": log.position_error[2], "contact_samples": log.contact,
-                  "notes": "; ".join(log.notes)}
+            return TrialResult(True, "trial ended; learning is off: nothing learnt", start=start, end=now)
+        values = iteration_values(log)
         message = ", ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in values.items())
-        return TrialResult(True, message, values)
+        return TrialResult(True, message, values, log, start, now)

@@ -17,7 +17,7 @@ import dataclasses
 import math
 from typing import Any
 
-__all__ = ["spec", "specs", "check", "coerce", "from_values"]
+__all__ = ["spec", "specs", "check", "coerce", "from_values", "to_values"]
 
 
 def spec(default: Any, description: str, *, low: float | None = None, high: float | None = None,
@@ -84,3 +84,10 @@ def from_values(cls, values: dict[str, Any] | None = None, defaults: dict[str, A
             raise ValueError(reason)
         fields[name] = value
     return cls(**fields)
+
+
+def to_values(instance) -> dict[str, Any]:
+    """The parameter values of a :func:`spec` dataclass ``instance`` ({name: value}; tuples as lists, as a params
+    file holds them): what :func:`from_values` turns back into an equal instance.
+    """
+    return {name: list(v) if isinstance(v := getattr(instance, name), tuple) else v for name in specs(type(instance))}

@@ -67,6 +67,17 @@ class PlantParams:
         if self.backend == "pybullet":
             self.plant_config()  # the environment and plant checks, at declaration
 
+    @staticmethod
+    def environment_values(env: Environment) -> dict:
+        """The parameters that make the plant's obstacle ``env`` (ValueError for a friction other than the
+        default: the node has no parameter for it).
+        """
+        if env.friction != Environment.friction:
+            raise ValueError(f"the plant node's obstacles have friction {Environment.friction}, got {env.friction}")
+        return {"environment": env.kind, "surface_height": env.height, "surface_slope": env.slope,
+                "surface_direction": env.direction, "surface_stiffness": env.stiffness,
+                "surface_damping": env.damping}
+
     def _environment(self) -> Environment:
         return Environment(kind=self.environment, height=self.surface_height, slope=self.surface_slope,
                            direction=self.surface_direction, stiffness=self.surface_stiffness,

@@ -47,9 +47,9 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
             tab, ref = run.table(), study.helix[mode].table()
             rows += [[mode, i + 1, tab.mse[i], tab.mae[i], tab.nrmse[i], tab.median[i], ref.mae[i], ref.median[i]]
                      for i in range(6)]
-            for name in ("mae", "median"):
-                print(f"  {name} [deg] graph {np.round(getattr(tab, name), 3).tolist()}, "
-                      f"in-process {np.round(getattr(ref, name), 3).tolist()}")
+            worst = max(float(np.abs(getattr(tab, k) - getattr(ref, k)).max()) for k in ("mse", "mae", "nrmse"))
+            print(f"  Table 3 through the graph: MAE {np.round(tab.mae, 4).tolist()} deg; "
+                  + ("identical to in-process" if worst == 0.0 else f"differs from in-process by up to {worst:.3g}"))
         write_csv(path, ["mode", "motor", "mse_deg2", "mae_deg", "nrmse", "median_abs_deg", "in_process_mae_deg",
                          "in_process_median_abs_deg"], rows)
         files.append(path)

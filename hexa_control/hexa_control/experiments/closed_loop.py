@@ -13,10 +13,13 @@ uses) and runs, tick by tick, what the lockstep graph runs (see hexa_msgs_py.loc
 
 Every value passes through the message conversion it gets on the wire (hexa_msgs_py.convert: poses through a
 unit quaternion, stamps through whole nanoseconds), so a graph run and this loop compute on identical numbers.
+The trace also keeps what does not cross DDS (the rotor and arm angles, each loop's phase, the impedance).
 """
 from __future__ import annotations
 
+import tempfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -34,40 +37,64 @@ from hexa_msgs_py.convert import (
     stamp_to_seconds,
     wrench_to_msg,
 )
-from hexa_msgs_py.graph import Graph, node_parameters
+from hexa_msgs_py.graph import Graph, load_graph, node_parameters, override
 from hexa_msgs_py.spec import from_values
 from hexa_sim.plant import HexaPlant
 from hexa_sim.plant_params import PlantParams
 
 from ..motor_controller import MotorController
-from ..supervisor_runtime import SupervisorRuntime
+from ..position_loop import PHASES
+from ..supervisor_runtime import SupervisorRuntime, TrialResult
 from ..trajectory import HelixParams, TrajectoryParams
 
-__all__ = ["Trace", "ClosedLoop"]
+__all__ = ["Trace", "ClosedLoop", "experiment_graph"]
 
 PLANT, KINEMATICS, SUPERVISOR, TRAJECTORY = "hexa_plant", "hexa_kinematics", "hexa_supervisor", "hexa_trajectory"
 
 
+def experiment_graph(directory: Path, parameters: dict[str, dict], backend: str = "pybullet") -> Graph:
+    """The shipped sim graph in lockstep on ``backend``, as fast as it answers (real_time_factor 0), with
+    ``parameters`` ({node: {name: value}}) on top of its params file (written into ``directory``): what an
+    experiment runs, in process (:class:`ClosedLoop`) or launched.
+    """
+    graph = load_graph("sim", {"backend": backend, "clock": "lockstep", "real_time_factor": "0.0"})
+    return override(graph, directory, parameters)
+
+
 @dataclass
 class Trace:
-    """Per tick (N,): stamps [ns]; the joint states (encoder angles, rotor velocities) and the voltages held over
-    the tick that ends at each stamp (N, 6); x_d, x_c, x_r (N, 6); theta_r (N, 6); the F/T reading (N, 6, NaN
-    without a sensor) and the true contact force (N, 3, NaN without contact model).
+    """Per tick (N,): stamps [ns]; the joint states (encoder angles, rotor velocities), the voltages held over the
+    tick that ends at each stamp and the commands that answer it (N, 6) [V]; x_d, x_c, x_r (N, 6); theta_r (N, 6);
+    the F/T reading (N, 6, NaN without a sensor) and the true contact force (N, 3, NaN without contact model). Not
+    on DDS: the true plate pose, rotor and arm angles (N, 6; NaN on the motor model), each loop's phase (N, 6,
+    index into PHASES) and the impedance's B_d and K_d (N, 6).
     """
 
     stamp: list = field(default_factory=list)
     position: list = field(default_factory=list)
     velocity: list = field(default_factory=list)
     applied: list = field(default_factory=list)
+    command: list = field(default_factory=list)
     desired: list = field(default_factory=list)
     current: list = field(default_factory=list)
     reference: list = field(default_factory=list)
     joint_reference: list = field(default_factory=list)
     wrench: list = field(default_factory=list)
     true_force: list = field(default_factory=list)
+    true_pose: list = field(default_factory=list)
+    rotor: list = field(default_factory=list)
+    arm: list = field(default_factory=list)
+    phase: list = field(default_factory=list)
+    damping: list = field(default_factory=list)
+    stiffness: list = field(default_factory=list)
 
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.asarray(v) for k, v in vars(self).items()}
+    def arrays(self, start: float = -np.inf, end: float = np.inf) -> dict[str, np.ndarray]:
+        """The trace as arrays, of the ticks stamped in [start, end) [s] ("time" [s] added)."""
+        stamp = np.asarray(self.stamp, dtype=np.int64)
+        keep = (stamp * 1e-9 >= start - 1e-12) & (stamp * 1e-9 < end - 1e-12)
+        out = {k: np.asarray(v)[keep] for k, v in vars(self).items()}
+        out["time"] = out["stamp"] * 1e-9
+        return out
 
 
 class ClosedLoop:
@@ -89,7 +116,18 @@ class ClosedLoop:
         self.tick = 0
         self.applied = np.zeros(6)
         self.trace = Trace()
-        self.iterations: list[dict] = []   # the supervisor's iteration logs (scheduled learning trials)
+        self.trials: list[TrialResult] = []   # the scheduled learning trials ended so far
+
+    @classmethod
+    def of(cls, parameters: dict[str, dict], backend: str = "pybullet") -> "ClosedLoop":
+        """The loop of :func:`experiment_graph` with ``parameters``."""
+        with tempfile.TemporaryDirectory() as tmp:
+            return cls(experiment_graph(Path(tmp), parameters, backend))
+
+    @property
+    def time(self) -> float:
+        """The stamp of the next tick [s]."""
+        return self.tick * self.period_ns * 1e-9
 
     @property
     def multibody(self) -> bool:
@@ -122,7 +160,7 @@ class ClosedLoop:
         if sup.force_axes:
             sup.set_wrench(wrench, t)
         x_r = sup.step(t, t)
-        self.iterations += [r.values for r in sup.ended if r.values is not None]
+        self.trials += sup.ended
         sup.ended.clear()
         if x_r is None:
             x_r = sup.held_reference()
@@ -143,12 +181,19 @@ class ClosedLoop:
         tr.position.append(theta)
         tr.velocity.append(velocity)
         tr.applied.append(self.applied)
+        tr.command.append(voltage)
         tr.desired.append(x_d)
         tr.current.append(x_c)
         tr.reference.append(x_r)
         tr.joint_reference.append(ref_pos)
         tr.wrench.append(wrench)
         tr.true_force.append(plant.contact_force() if self.multibody else np.full(3, np.nan))
+        tr.true_pose.append(plant.plate_pose() if self.multibody else np.full(6, np.nan))
+        tr.rotor.append(plant.rotor_angle if self.multibody else np.full(6, np.nan))
+        tr.arm.append(plant.arm_angle if self.multibody else np.full(6, np.nan))
+        tr.phase.append([PHASES.index(c.loop.phase) for c in self.motors])
+        tr.damping.append(sup.core.admittance.damping.copy())
+        tr.stiffness.append(sup.core.admittance.stiffness.copy())
         plant.step(voltage, self.steps)
         self.applied = voltage
         self.tick += 1
