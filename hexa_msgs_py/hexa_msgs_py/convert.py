@@ -15,9 +15,10 @@ from sensor_msgs.msg import JointState
 
 from .names import BASE_FRAME, FT_FRAME, JOINT_NAMES
 
-__all__ = ["MessageError", "pose_to_msg", "msg_to_pose", "joints_to_msg", "msg_to_joints", "wrench_to_msg",
-           "msg_to_wrench", "vector_to_msg", "msg_to_vector", "euler_to_quaternion", "quaternion_to_euler",
-           "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns", "ns_to_stamp", "command_to_msg", "msg_to_command"]
+__all__ = ["MessageError", "pose_fields", "fields_to_pose", "wire_pose", "pose_to_msg", "msg_to_pose",
+           "joints_to_msg", "msg_to_joints", "wrench_to_msg", "msg_to_wrench", "vector_to_msg", "msg_to_vector",
+           "euler_to_quaternion", "quaternion_to_euler", "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns",
+           "ns_to_stamp", "command_to_msg", "msg_to_command"]
 
 
 class MessageError(ValueError):
@@ -73,26 +74,44 @@ def _finite(values: Sequence[float], what: str, entries: str | None = None) -> n
     return arr
 
 
-def pose_to_msg(pose, stamp: Time, frame_id: str = BASE_FRAME) -> PoseStamped:
+def pose_fields(pose) -> tuple[float, float, float, float, float, float, float]:
+    """(x, y, z, qx, qy, qz, qw): what a PoseStamped carries of ``pose`` (6,)."""
     p = _finite(pose, "pose", "x, y, z, alpha, beta, gamma")
+    return (float(p[0]), float(p[1]), float(p[2]), *euler_to_quaternion(*p[3:]))
+
+
+def fields_to_pose(fields: Sequence[float]) -> np.ndarray:
+    """[x, y, z, alpha, beta, gamma] of (x, y, z, qx, qy, qz, qw); the quaternion is normalised, and must not be
+    near zero.
+    """
+    xyz = _finite(fields[:3], "pose position")
+    q = _finite(fields[3:], "pose orientation")
+    norm = float(np.linalg.norm(q))
+    if norm < 0.5 or norm > 1.5:
+        raise MessageError(f"pose orientation is not a unit quaternion (norm {norm:.3g})")
+    return np.concatenate([xyz, quaternion_to_euler(*(q / norm))])
+
+
+def wire_pose(pose) -> np.ndarray:
+    """``pose`` as a subscriber receives it, through a PoseStamped's position and unit quaternion (the same
+    arithmetic as :func:`pose_to_msg` then :func:`msg_to_pose`, without building the message).
+    """
+    return fields_to_pose(pose_fields(pose))
+
+
+def pose_to_msg(pose, stamp: Time, frame_id: str = BASE_FRAME) -> PoseStamped:
     msg = PoseStamped()
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in p[:3])
-    q = euler_to_quaternion(*p[3:])
-    msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z, msg.pose.orientation.w = q
+    pos, ori = msg.pose.position, msg.pose.orientation
+    pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w = pose_fields(pose)
     return msg
 
 
 def msg_to_pose(msg: PoseStamped) -> np.ndarray:
     """[x, y, z, alpha, beta, gamma]; the quaternion is normalised, and must not be near zero."""
     pos, ori = msg.pose.position, msg.pose.orientation
-    xyz = _finite([pos.x, pos.y, pos.z], "pose position")
-    q = _finite([ori.x, ori.y, ori.z, ori.w], "pose orientation")
-    norm = float(np.linalg.norm(q))
-    if norm < 0.5 or norm > 1.5:
-        raise MessageError(f"pose orientation is not a unit quaternion (norm {norm:.3g})")
-    return np.concatenate([xyz, quaternion_to_euler(*(q / norm))])
+    return fields_to_pose([pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w])
 
 
 def joints_to_msg(position, stamp: Time, velocity=None, names: Sequence[str] = JOINT_NAMES) -> JointState:

@@ -11,8 +11,10 @@ uses) and runs, tick by tick, what the lockstep graph runs (see hexa_msgs_py.loc
 6. each motor's controller on its encoder and theta_r;
 7. the plant holds the six voltages for one tick.
 
-Every value passes through the message conversion it gets on the wire (hexa_msgs_py.convert: poses through a
-unit quaternion, stamps through whole nanoseconds), so a graph run and this loop compute on identical numbers.
+Every value passes through the arithmetic it gets on the wire: poses through a PoseStamped's unit quaternion
+(hexa_msgs_py.convert.wire_pose, the code of pose_to_msg and msg_to_pose), stamps through whole nanoseconds; the
+float64 arrays of JointState and WrenchStamped cross unchanged. So a graph run and this loop compute on identical
+numbers.
 The trace also keeps what does not cross DDS (the rotor and arm angles, each loop's phase, the impedance).
 """
 from __future__ import annotations
@@ -27,16 +29,7 @@ from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_kinematics.kinematics_step import KinematicsStep
 from hexa_msgs_py import names
-from hexa_msgs_py.convert import (
-    joints_to_msg,
-    msg_to_joints,
-    msg_to_pose,
-    msg_to_wrench,
-    ns_to_stamp,
-    pose_to_msg,
-    stamp_to_seconds,
-    wrench_to_msg,
-)
+from hexa_msgs_py.convert import ns_to_stamp, stamp_to_seconds, wire_pose
 from hexa_msgs_py.graph import Graph, load_graph, node_parameters, override
 from hexa_msgs_py.spec import from_values
 from hexa_sim.plant import HexaPlant
@@ -146,14 +139,12 @@ class ClosedLoop:
         plant, tr = self.plant, self.trace
         if self.multibody and self.plant_params.tare_due(self.tick * self.period_ns):
             plant.tare()
-        theta, velocity = msg_to_joints(joints_to_msg(plant.encoder(), stamp, velocity=plant.rotor_velocity))
-        wrench = np.full(6, np.nan)
-        if self.multibody:
-            wrench = msg_to_wrench(wrench_to_msg(plant.ft_reading(), stamp))
+        theta, velocity = np.array(plant.encoder(), dtype=float), np.array(plant.rotor_velocity, dtype=float)
+        wrench = np.array(plant.ft_reading(), dtype=float) if self.multibody else np.full(6, np.nan)
         if self.schedule.t0 is None:
             self.schedule.start(t)
-        x_d = msg_to_pose(pose_to_msg(self.schedule.pose(t), stamp))
-        x_c = msg_to_pose(pose_to_msg(self.kinematics.current(theta), stamp))
+        x_d = wire_pose(self.schedule.pose(t))
+        x_c = wire_pose(self.kinematics.current(theta))
         sup = self.supervisor
         sup.set_desired(x_d)
         sup.set_current(x_c, t)
@@ -164,12 +155,13 @@ class ClosedLoop:
         sup.ended.clear()
         if x_r is None:
             x_r = sup.held_reference()
-        x_r = msg_to_pose(pose_to_msg(x_r, stamp))
+        x_r = wire_pose(x_r)
         ref = self.kinematics.reference(x_r, t)
         if ref is None:
             raise RuntimeError(f"tick {self.tick}: the first reference is refused ({self.kinematics.last_refusal}); "
                                "the lockstep graph would wait for it for ever")
-        ref_pos, ref_vel = msg_to_joints(joints_to_msg(ref.position, stamp, velocity=ref.velocity))
+        ref_pos = np.array(ref.position, dtype=float)
+        ref_vel = None if ref.velocity is None else np.array(ref.velocity, dtype=float)
         voltage = np.empty(6)
         for i, ctrl in enumerate(self.motors):
             ctrl.set_reference(float(ref_pos[i]), 0.0 if ref_vel is None else float(ref_vel[i]), t, t)
