@@ -30,7 +30,7 @@ test-fast: setup
 	$(PY) -m pytest -m "not slow"
 
 demo: setup
-	$(PY) -m hexa_control.demo
+	$(PY) -m hexa_control.experiments.demo
 
 bench: setup
 	$(PY) bench/bench_kinematics.py

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from hexa_control.contact_experiment import TouchTrial, run_ilc
+from hexa_control.experiments.contact_experiment import TouchTrial, run_ilc
 from hexa_control.hybrid import HybridSupervisor
 from hexa_control.ilc import IlcParams
 from hexa_control.impedance import impedance_defaults

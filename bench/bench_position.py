@@ -11,10 +11,10 @@ import os
 import platform
 import time
 
-from hexa_control.position_experiment import run_helix
-from hexa_control.position_graph import run_helix_graph
+from hexa_control.experiments.position_experiment import run_helix
+from hexa_control.experiments.position_graph import run_helix_graph
+from hexa_control.experiments.position_study import study_gains
 from hexa_control.position_loop import MODES, LoopParams, encoder_defaults
-from hexa_control.position_study import study_gains
 from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hexa_control.report import joint_series as joints
-from hexa_control.report import pose_series as poses
-from hexa_control.report import resample
+from hexa_control.experiments.report import joint_series as joints
+from hexa_control.experiments.report import pose_series as poses
+from hexa_control.experiments.report import resample
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.graph import Graph, load_graph, override

@@ -11,9 +11,9 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import Stores, get_typestore
 
-from hexa_control.motor_experiments import PlantIO
+from hexa_control.experiments.motor_experiments import PlantIO
+from hexa_control.experiments.position_study import StudyConfig
 from hexa_control.pid import PidParams
-from hexa_control.position_study import StudyConfig
 from hexa_control.sysid import record_sweep
 from hexa_control.tuning import tune
 from hexa_description import load_motors

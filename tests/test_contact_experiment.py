@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexa_control.contact_experiment import ContactSetup, run_ilc, run_slope
+from hexa_control.experiments.contact_experiment import ContactSetup, run_ilc, run_slope
 from hexa_control.ilc import IlcParams
 from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment

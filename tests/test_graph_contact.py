@@ -14,7 +14,7 @@ from graph_tools import assert_clean_exit, poses, sim_graph, start, wait_until
 from sensor_msgs.msg import JointState
 from test_graph_pybullet import at_rest
 
-from hexa_control.contact_experiment import ContactSetup
+from hexa_control.experiments.contact_experiment import ContactSetup
 from hexa_description import load_geometry
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import msg_to_vector

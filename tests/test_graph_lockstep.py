@@ -17,9 +17,9 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
-from hexa_control.contact_experiment import TouchTrial, run_ilc
-from hexa_control.contact_graph import run_contact_graph
 from hexa_control.experiments.closed_loop import ClosedLoop
+from hexa_control.experiments.contact_experiment import TouchTrial, run_ilc
+from hexa_control.experiments.contact_graph import run_contact_graph
 from hexa_control.ilc import IlcParams
 from hexa_control.supervisor_runtime import iteration_values
 from hexa_description import load_geometry

@@ -10,10 +10,10 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from graph_tools import assert_clean_exit, sim_graph, start, wait_until
 
-from hexa_control.position_experiment import PositionExperiment, run_helix
-from hexa_control.position_graph import run_helix_graph
+from hexa_control.experiments.position_experiment import PositionExperiment, run_helix
+from hexa_control.experiments.position_graph import run_helix_graph
+from hexa_control.experiments.position_study import study_gains
 from hexa_control.position_loop import LoopParams, encoder_defaults
-from hexa_control.position_study import study_gains
 from hexa_control.trajectory import HelixParams
 from hexa_description import load_motors
 from hexa_msgs_py import names

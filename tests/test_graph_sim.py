@@ -21,7 +21,7 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
-from hexa_control.report import resample
+from hexa_control.experiments.report import resample
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.cli.bag import BagRecorder, play_bag

@@ -1,5 +1,6 @@
 """The control core and the nodes import neither the simulator nor matplotlib: installing the PID nodes on a robot
-PC needs no PyBullet, and the core runs without ROS (each module imported alone, in a fresh interpreter).
+PC needs no PyBullet, and the core runs without ROS; the simulator and its validation do not import the control
+stack (each module imported alone, in a fresh interpreter).
 """
 from __future__ import annotations
 
@@ -8,13 +9,16 @@ import sys
 
 import pytest
 
-CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_controller", "hexa_control.hybrid",
-        "hexa_control.impedance", "hexa_control.ilc", "hexa_control.safety", "hexa_control.supervisor_runtime",
-        "hexa_control.trajectory", "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep")
-NODES = ("hexa_control.motor_pid_node", "hexa_control.hybrid_supervisor_node", "hexa_control.trajectory_node",
-         "hexa_kinematics.kinematics_node")
+CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_controller", "hexa_control.sysid",
+        "hexa_control.tuning", "hexa_control.hybrid", "hexa_control.impedance", "hexa_control.ilc",
+        "hexa_control.safety", "hexa_control.supervisor_runtime", "hexa_control.trajectory",
+        "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep")
+NODES = ("hexa_control.nodes.motor_pid_node", "hexa_control.nodes.hybrid_supervisor_node",
+         "hexa_control.nodes.trajectory_node", "hexa_kinematics.kinematics_node")
+SIMULATOR = ("hexa_sim.plant", "hexa_sim.plant_experiments", "hexa_sim.plant_node")
 FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy"),
-             "node": ("hexa_sim", "pybullet", "matplotlib")}
+             "node": ("hexa_sim", "pybullet", "matplotlib"),
+             "sim": ("hexa_control",)}
 
 
 def loaded(module: str) -> set[str]:
@@ -24,7 +28,8 @@ def loaded(module: str) -> set[str]:
     return set(out.stdout.split())
 
 
-@pytest.mark.parametrize("module, kind", [(m, "core") for m in CORE] + [(m, "node") for m in NODES])
+@pytest.mark.parametrize("module, kind", [(m, "core") for m in CORE] + [(m, "node") for m in NODES]
+                         + [(m, "sim") for m in SIMULATOR])
 def test_import_rules(module, kind):
     mods = loaded(module)
     bad = sorted(m for m in mods for f in FORBIDDEN[kind] if m == f or m.startswith(f + "."))

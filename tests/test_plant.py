@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from hexa_control.motor_experiments import settle_stop_drift
+from hexa_control.experiments.motor_experiments import settle_stop_drift
 from hexa_control.trajectory import Helix, HelixParams
 from hexa_description import load_ft_sensor, load_geometry
 from hexa_kinematics import HexaKinematics

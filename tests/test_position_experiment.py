@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexa_control.position_experiment import error_table, run_helix
-from hexa_control.position_study import study_gains
+from hexa_control.experiments.position_experiment import error_table, run_helix
+from hexa_control.experiments.position_study import study_gains
 from hexa_description import load_motors
 
 pytestmark = pytest.mark.slow

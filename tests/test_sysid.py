@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from hexa_control.motor_experiments import identify, step_response
+from hexa_control.experiments.motor_experiments import identify, step_response
+from hexa_control.experiments.position_study import StudyConfig
 from hexa_control.pid import PidParams
-from hexa_control.position_study import StudyConfig
 from hexa_control.sysid import ChirpParams, Sweep, chirp_voltage, fit_motor_model, sweep_from_log
 from hexa_control.tuning import loop_margins, simc, tune, ultimate_gain, ziegler_nichols
 from hexa_description import load_motors

@@ -1,8 +1,7 @@
 """``hexa experiment position|ilc|slope``: the paper's experiments on the PyBullet plant, in-process.
 
 * ``position``: identification, tuning, step responses, the helix in each PID mode (Tables 1-3, Figs. 16-21); with
-  ``--graph`` the helix also runs through the node graph (``hexa launch sim`` plus the trajectory) and the two are
-  compared.
+  ``--graph`` the helix also runs through the launched lockstep sim graph, and the two tables are compared.
 * ``ilc``: the impedance learning (Table 4, Figs. 22-24) from both initial sets with the paper's law and the
   normalised one, and on obstacles the controller is not told of.
 * ``slope``: hybrid control on a slope of unknown pose (Fig. 25) with B_d, K_d given or learnt first (paper law).
@@ -10,6 +9,8 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -23,8 +24,8 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
 
     from hexa_description import load_motors
 
+    from ..experiments.position_study import StudyConfig, format_tables, run_study, write_csv, write_report
     from ..position_loop import LoopParams, encoder_defaults
-    from ..position_study import StudyConfig, format_tables, run_study, write_csv, write_report
 
     t0 = time.monotonic()
     study = run_study(replace(StudyConfig(), modes=modes))
@@ -33,7 +34,7 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
     files = write_report(study, report)
     graph_runs = {}
     if graph:
-        from ..position_graph import run_helix_graph  # rclpy and the launcher only when asked
+        from ..experiments.position_graph import run_helix_graph  # rclpy and the launcher only when asked
 
         loop = LoopParams(**encoder_defaults(load_motors().encoder_resolution))
         path = report / "position_table3_graph.csv"
@@ -59,6 +60,20 @@ def run_position(report: Path, modes: tuple[str, ...] = MODES, graph: bool = Fal
     return {"study": study, "graph": graph_runs, "seconds": seconds}
 
 
+def _with_simulator(command):
+    """``command``, refused with a clear message when the experiments' dependencies are not installed (the
+    control nodes do not need them: hexa_control's package.xml lists them as test dependencies only).
+    """
+    def run(args: argparse.Namespace) -> int:
+        missing = [name for name in ("hexa_sim", "pybullet", "matplotlib") if importlib.util.find_spec(name) is None]
+        if missing:
+            print(f"hexa experiment: the experiments run the simulator and draw figures; install {missing} "
+                  "(the control nodes run without them)", file=sys.stderr)
+            return 2
+        return command(args)
+    return run
+
+
 def _run(args: argparse.Namespace) -> int:
     run_position(args.report, tuple(args.modes), args.graph)
     return 0
@@ -74,7 +89,12 @@ def _progress_bar(total: int, what: str):
 
 def run_contact(report: Path, iterations: int = 40, improved_iterations: int = 15) -> dict:
     """The ILC study and the slope in-process; writes the report; returns {"study", "seconds"}."""
-    from ..contact_study import UNKNOWN_ENVIRONMENTS, format_contact_tables, run_contact_study, write_contact_report
+    from ..experiments.contact_study import (
+        UNKNOWN_ENVIRONMENTS,
+        format_contact_tables,
+        run_contact_study,
+        write_contact_report,
+    )
 
     t0 = time.monotonic()
     bar, tick = _progress_bar(2 * iterations + (2 + len(UNKNOWN_ENVIRONMENTS)) * improved_iterations, "ILC trials")
@@ -95,9 +115,9 @@ def _run_ilc(args: argparse.Namespace) -> int:
 
 
 def _run_slope(args: argparse.Namespace) -> int:
-    from .. import report
-    from ..contact_experiment import run_ilc, run_slope
-    from ..contact_study import PAPER_SLOPE, SLOPE_FORCE
+    from ..experiments import report
+    from ..experiments.contact_experiment import run_ilc, run_slope
+    from ..experiments.contact_study import PAPER_SLOPE, SLOPE_FORCE
 
     damping, stiffness = args.damping, args.stiffness
     if damping is None or stiffness is None:
@@ -124,15 +144,15 @@ def register(sub) -> None:
     position.add_argument("--report", type=Path, default=Path("report"), help="folder for CSV and PNG")
     position.add_argument("--modes", nargs="+", choices=MODES, default=list(MODES))
     position.add_argument("--graph", action="store_true", help="also run the helix through the node graph")
-    position.set_defaults(func=_run)
+    position.set_defaults(func=_with_simulator(_run))
     ilc = kinds.add_parser("ilc", help="impedance learning (Table 4, Figs. 22-24) and unknown obstacles")
     ilc.add_argument("--report", type=Path, default=Path("report"), help="folder for CSV and PNG")
     ilc.add_argument("--iterations", type=int, default=40, help="of the paper's law (default 40)")
     ilc.add_argument("--improved-iterations", type=int, default=15, help="of the normalised law (default 15)")
-    ilc.set_defaults(func=_run_ilc)
+    ilc.set_defaults(func=_with_simulator(_run_ilc))
     slope = kinds.add_parser("slope", help="hybrid control on a slope of unknown pose (Fig. 25)")
     slope.add_argument("--report", type=Path, default=Path("report"), help="folder for the PNG")
     slope.add_argument("--damping", type=float, help="B_d of z [N s/m] (default: learnt first)")
     slope.add_argument("--stiffness", type=float, help="K_d of z [N/m] (default: learnt first)")
     slope.add_argument("--force", type=float, help="f_d along z [N] on the plate (default: the study's 0.5 N)")
-    slope.set_defaults(func=_run_slope)
+    slope.set_defaults(func=_with_simulator(_run_slope))

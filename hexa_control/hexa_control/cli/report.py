@@ -1,5 +1,5 @@
-"""``hexa report BAG``: the contact figures of a recorded run (hexa_control.bag_report), from the bag alone, so the
-same report comes from a simulated or a real-robot bag.
+"""``hexa report BAG``: the contact figures of a recorded run (hexa_control.experiments.bag_report), from the bag
+alone, so the same report comes from a simulated or a real-robot bag.
 """
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 def _run(args: argparse.Namespace) -> int:
-    from ..bag_report import read_bag, write_bag_report
+    from ..experiments.bag_report import read_bag, write_bag_report
 
     run = read_bag(args.bag)
     for f in write_bag_report(run, args.out):

@@ -60,10 +60,10 @@ def _run(args: argparse.Namespace) -> int:
     from hexa_description.motors import write_motors
     from hexa_sim.plant import PlantConfig
 
-    from ..motor_experiments import identify
+    from ..experiments.motor_experiments import identify
+    from ..experiments.position_study import StudyConfig
+    from ..experiments.report import plot_sysid
     from ..pid import PidParams
-    from ..position_study import StudyConfig
-    from ..report import plot_sysid
     from ..sysid import fit_motor_model, record_sweep
 
     motors = [m - 1 for m in args.motors]
@@ -77,7 +77,7 @@ def _run(args: argparse.Namespace) -> int:
     elif args.source == "ros":
         from hexa_msgs_py.cli._ros import ros_session
 
-        from ..topic_io import TopicMotorIO
+        from .topic_io import TopicMotorIO
 
         chirp = replace(study.assembled, **overrides)
         with ros_session("hexa_sysid") as session:

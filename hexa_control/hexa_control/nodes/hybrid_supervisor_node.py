@@ -43,11 +43,11 @@ from hexa_msgs_py.lockstep import LastAnswer, StampSync
 from hexa_msgs_py.node import OK, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
-from .hybrid import SupervisorParams
-from .ilc import IlcParams
-from .impedance import ImpedanceParams
-from .safety import SafetyParams
-from .supervisor_runtime import SupervisorNodeParams, SupervisorRuntime, impedance_overrides
+from ..hybrid import SupervisorParams
+from ..ilc import IlcParams
+from ..impedance import ImpedanceParams
+from ..safety import SafetyParams
+from ..supervisor_runtime import SupervisorNodeParams, SupervisorRuntime, impedance_overrides
 
 __all__ = ["HybridSupervisorNode", "main"]
 

@@ -15,10 +15,10 @@ from hexa_description.motors import PidGains
 from hexa_kinematics import HexaKinematics
 from hexa_sim.plant import HexaPlant, PlantConfig
 
-from .motor_controller import MotorController
-from .pid import PidParams
-from .position_loop import LoopParams, PositionLoop
-from .sysid import ChirpParams, Identification, Sweep, fit_motor_model, record_sweep
+from ..motor_controller import MotorController
+from ..pid import PidParams
+from ..position_loop import LoopParams, PositionLoop
+from ..sysid import ChirpParams, Identification, Sweep, fit_motor_model, record_sweep
 
 __all__ = ["DriftTrace", "PlantIO", "StepResponse", "identify", "settle_stop_drift", "step_response"]
 

@@ -28,15 +28,15 @@ from hexa_sim import plant_experiments as exp
 from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, PlantConfig
 
+from ..cli.experiment import run_contact, run_position
+from ..ilc import IlcParams
+from ..supervisor_runtime import iteration_values
 from .bag_report import read_bag, write_bag_report
-from .cli.experiment import run_contact, run_position
 from .contact_graph import run_contact_graph
 from .contact_study import format_contact_tables
-from .ilc import IlcParams
 from .motor_experiments import settle_stop_drift
 from .position_study import PAPER_TABLE3, format_tables
 from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
-from .supervisor_runtime import iteration_values
 
 GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the learning run through the graph
 

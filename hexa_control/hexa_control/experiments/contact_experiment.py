@@ -26,11 +26,11 @@ from hexa_msgs_py.spec import to_values
 from hexa_sim.environment import Environment
 from hexa_sim.plant_params import PlantParams
 
-from .experiments.closed_loop import ClosedLoop
-from .hybrid import SupervisorParams
-from .ilc import IlcParams, IterationLog
-from .impedance import ImpedanceParams, impedance_defaults
-from .safety import SafetyParams
+from ..hybrid import SupervisorParams
+from ..ilc import IlcParams, IterationLog
+from ..impedance import ImpedanceParams, impedance_defaults
+from ..safety import SafetyParams
+from .closed_loop import ClosedLoop
 
 __all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
            "run_slope", "trial_run"]

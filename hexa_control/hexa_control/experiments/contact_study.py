@@ -11,9 +11,9 @@ import numpy as np
 from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment
 
+from ..ilc import IlcParams
 from . import report
 from .contact_experiment import SLOPE, ContactSetup, IlcRun, SlopeRun, run_ilc, run_slope
-from .ilc import IlcParams
 from .position_study import write_csv
 
 __all__ = ["PAPER_TABLE4", "PAPER_SLOPE", "UNKNOWN_ENVIRONMENTS", "ContactStudy", "format_contact_tables",

@@ -17,9 +17,9 @@ from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.probe import Probe
 
+from ..ilc import IlcParams
+from .closed_loop import experiment_graph
 from .contact_experiment import ContactSetup, contact_parameters, z_impedance
-from .experiments.closed_loop import experiment_graph
-from .ilc import IlcParams
 
 __all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "run_contact_graph"]
 

@@ -23,7 +23,7 @@ from hexa_msgs_py.convert import pose_to_msg, stamp_to_seconds
 from hexa_msgs_py.node import ERROR, OK, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
-from .trajectory import HelixParams, TrajectoryParams
+from ..trajectory import HelixParams, TrajectoryParams
 
 __all__ = ["TrajectoryNode", "main"]
 

@@ -14,13 +14,13 @@ from hexa_description.motors import MotorModel, PidGains
 from hexa_kinematics import HexaKinematics
 from hexa_sim.plant import HexaPlant, PlantConfig
 
+from ..pid import PidParams
+from ..position_loop import MODES
+from ..sysid import ChirpParams, Identification, Sweep
+from ..tuning import DEFAULT_TAU_C, RULES, Tuning, loop_margins, tune
 from . import report
 from .motor_experiments import StepResponse, identify, step_response
-from .pid import PidParams
 from .position_experiment import HelixRun, PositionExperiment, run_helix
-from .position_loop import MODES
-from .sysid import ChirpParams, Identification, Sweep
-from .tuning import DEFAULT_TAU_C, RULES, Tuning, loop_margins, tune
 
 __all__ = ["PAPER_TABLE3", "StudyConfig", "StudyResult", "format_tables", "helix_gains", "run_study", "study_gains",
            "write_csv", "write_report"]

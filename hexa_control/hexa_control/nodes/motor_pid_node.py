@@ -21,9 +21,9 @@ from hexa_msgs_py.lockstep import LastAnswer, StampSync
 from hexa_msgs_py.node import OK, WARN, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
-from .motor_controller import HOLDING, MotorController, MotorSelection
-from .pid import PidParams
-from .position_loop import LoopParams
+from ..motor_controller import HOLDING, MotorController, MotorSelection
+from ..pid import PidParams
+from ..position_loop import LoopParams
 
 __all__ = ["MotorPidNode", "main"]
 

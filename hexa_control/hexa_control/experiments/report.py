@@ -233,7 +233,7 @@ def plot_slope(path: Path, run, paper: dict) -> None:
 
 def plot_bag_contact(path: Path, series: dict, impedance_topic: str) -> None:
     """A recorded contact run: F_z (F/T, and the ground truth if recorded), B_d and K_d of z over time, and the z of
-    x_d, x_r and x_c. ``series`` {topic: (stamps, values)} as :func:`hexa_control.bag_report.read_bag` gives it.
+    x_d, x_r and x_c. ``series`` {topic: (stamps, values)} as :func:`.bag_report.read_bag` gives it.
     """
     t0 = series[names.FT_WRENCH][0][0]
     fig, axes = plt.subplots(3, 1, figsize=(11, 9), sharex=True)

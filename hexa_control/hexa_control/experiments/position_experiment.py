@@ -16,10 +16,10 @@ from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py.spec import to_values
 
-from .experiments.closed_loop import ClosedLoop
-from .pid import PidParams
-from .position_loop import MODES, LoopParams, encoder_defaults
-from .trajectory import Helix, HelixParams
+from ..pid import PidParams
+from ..position_loop import MODES, LoopParams, encoder_defaults
+from ..trajectory import Helix, HelixParams
+from .closed_loop import ClosedLoop
 
 __all__ = ["ErrorTable", "HelixRun", "PositionExperiment", "error_table", "helix_parameters", "run_helix"]
 

@@ -19,11 +19,11 @@ from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_ns
 from hexa_msgs_py.probe import Probe
 
-from .experiments.closed_loop import experiment_graph
-from .pid import PidParams
+from ..pid import PidParams
+from ..position_loop import LoopParams
+from ..trajectory import Helix
+from .closed_loop import experiment_graph
 from .position_experiment import HelixRun, PositionExperiment, helix_parameters
-from .position_loop import LoopParams
-from .trajectory import Helix
 
 __all__ = ["run_helix_graph"]
 

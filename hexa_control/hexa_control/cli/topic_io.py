@@ -17,7 +17,7 @@ from hexa_msgs_py import names, qos
 from hexa_msgs_py.cli._ros import RosSession
 from hexa_msgs_py.convert import MessageError, command_to_msg, msg_to_joints, stamp_to_seconds
 
-from .sysid import Sweep
+from ..sysid import Sweep
 
 __all__ = ["TopicMotorIO"]
 
