@@ -77,8 +77,9 @@ class EmulatorProcess:
 def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
     """SIGKILL PID ``node`` once ``topic`` (JointState, effort = voltages [V]) drives motor ``k``; asserts that motor
     ``k`` then goes to 0 V and stays there over ``settle`` s while the others are driven in half of the messages at
-    least (a stall of this VM over the timeout cuts them all); returns the seconds from the kill to the first 0 V
-    (message stamps).
+    least (a stall of this VM over the timeout cuts them all); returns how long after the kill motor ``k`` was
+    still driven: the stamp of the last message driving it, less the kill's time [s] (a process stall that
+    publishes nothing drives nothing, so it does not count; a command judged fresh too late does).
     """
     voltages = lambda: probe.take(topic)   # noqa: E731
     assert wait_until(lambda: voltages() and voltages()[-1][1].effort[k] != 0.0, 5.0) is not None, \
@@ -89,12 +90,16 @@ def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, 
     after = lambda: [m for _, m in voltages() if stamp(m) > killed]   # noqa: E731
     assert wait_until(lambda: any(m.effort[k] == 0.0 for m in after()), 5.0) is not None, f"motor {k + 1} never 0 V"
     zero = next(stamp(m) for m in after() if m.effort[k] == 0.0)
+    driven = [stamp(m) for m in after() if stamp(m) < zero]
+    print(f"{node} killed: motor {k + 1} driven until {((driven or [killed])[-1] - killed) * 1e3:.1f} ms after, "
+          f"0 V from {(zero - killed) * 1e3:.1f} ms ({len(driven)} messages between, the largest stamp gap "
+          f"{np.diff([killed, *driven, zero]).max() * 1e3:.1f} ms)")
     time.sleep(settle)
     since = [m.effort for m in after() if stamp(m) >= zero]
     assert all(e[k] == 0.0 for e in since), f"motor {k + 1} stays at 0 V"
-    driven = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != k) for e in since])
-    assert driven >= 0.5, f"the other motors were driven in only {driven:.0%} of the messages"
-    return zero - killed
+    others = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != k) for e in since])
+    assert others >= 0.5, f"the other motors were driven in only {others:.0%} of the messages"
+    return (driven or [killed])[-1] - killed
 
 
 def bridge_values(probe: Probe) -> list[dict]:

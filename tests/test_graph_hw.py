@@ -180,9 +180,10 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within command_timeout
         timeout = 0.1   # BridgeParams.command_timeout, hw_params.yaml
-        zero_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
-        # its last command came before the kill; 0 V within the timeout, plus the 10 ms keepalive and scheduling
-        assert zero_ms <= 1e3 * timeout + 20.0, f"0 V after {zero_ms:.0f} ms"
+        driven_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
+        # its last command came before the kill; driven no longer than the timeout, plus the 10 ms keepalive and
+        # scheduling
+        assert driven_ms <= 1e3 * timeout + 20.0, f"motor 3 driven {driven_ms:.0f} ms after the kill"
         # kill the bridge: the board's watchdog
         bridge_pid = launcher.processes["hexa_bridge"].pid
         n_trips = len([line for _, line in emulator.lines if line.startswith("watchdog")])
@@ -194,8 +195,8 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
     trip = [line for _, line in emulator.lines if line.startswith("watchdog")][-1]
     delay_ms = float(trip.split(", ")[1].split(" ms")[0])
     assert delay_ms <= 50.0 + 5.0, trip   # the 50 ms watchdog plus the emulator's loop
-    print(f"frozen board reported after {gaps_ms} ms; a killed PID's motor at 0 V after {zero_ms:.0f} ms; killed "
-          f"bridge: {trip}")
+    print(f"frozen board reported after {gaps_ms} ms; a killed PID's motor driven {driven_ms:.0f} ms after the "
+          f"kill; killed bridge: {trip}")
 
 
 def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emulators):

@@ -21,16 +21,24 @@ FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy"),
              "sim": ("hexa_control",)}
 
 
-def loaded(module: str) -> set[str]:
-    code = f"import sys, {module}; print('\\n'.join(sys.modules))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr[-2000:]
-    return set(out.stdout.split())
+CASES = [(m, "core") for m in CORE] + [(m, "node") for m in NODES] + [(m, "sim") for m in SIMULATOR]
 
 
-@pytest.mark.parametrize("module, kind", [(m, "core") for m in CORE] + [(m, "node") for m in NODES]
-                         + [(m, "sim") for m in SIMULATOR])
-def test_import_rules(module, kind):
-    mods = loaded(module)
-    bad = sorted(m for m in mods for f in FORBIDDEN[kind] if m == f or m.startswith(f + "."))
+@pytest.fixture(scope="module")
+def loaded() -> dict[str, subprocess.CompletedProcess]:
+    """Each module imported alone in a fresh interpreter, all at once: {module: the run, printing sys.modules}."""
+    procs = {m: subprocess.Popen([sys.executable, "-c", f"import sys, {m}; print('\\n'.join(sys.modules))"],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for m, _ in CASES}
+    out = {}
+    for m, p in procs.items():
+        stdout, stderr = p.communicate(timeout=120)
+        out[m] = subprocess.CompletedProcess(p.args, p.returncode, stdout, stderr)
+    return out
+
+
+@pytest.mark.parametrize("module, kind", CASES)
+def test_import_rules(loaded, module, kind):
+    run = loaded[module]
+    assert run.returncode == 0, run.stderr[-2000:]
+    bad = sorted(m for m in run.stdout.split() for f in FORBIDDEN[kind] if m == f or m.startswith(f + "."))
     assert not bad, f"{module} ({kind}) imports {bad}"

@@ -256,6 +256,8 @@ class PlantNode(Node):
         values = {"backend": self.params.backend, "sim_time": f"{self.plant.time:.3f}",
                   "timed_out": ",".join(off), "rejected_commands": self._rejected,
                   "applied_voltage": np.round(self._applied, 3).tolist()}
+        if self.lockstep:
+            values["stale_commands"] = self._barrier.stale   # stamped for another tick than the open one: ignored
         if self._broken is not None:
             level, message = ERROR, f"stopped: {self._broken}"
         if self._multibody:
