@@ -118,11 +118,6 @@ class ClosedLoop:
             return cls(experiment_graph(Path(tmp), parameters, backend))
 
     @property
-    def time(self) -> float:
-        """The stamp of the next tick [s]."""
-        return self.tick * self.period_ns * 1e-9
-
-    @property
     def multibody(self) -> bool:
         return isinstance(self.plant, HexaPlant)
 
