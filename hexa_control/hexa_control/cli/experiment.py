@@ -5,6 +5,8 @@
 * ``ilc``: the impedance learning (Table 4, Figs. 22-24) from both initial sets with the paper's law and the
   normalised one, and on obstacles the controller is not told of.
 * ``slope``: hybrid control on a slope of unknown pose (Fig. 25) with B_d, K_d given or learnt first (paper law).
+* ``touch``: the learning on one obstacle of the user's choosing, judged per iteration as a touch (the first
+  contact's peak, the final force, the contact kept at the end); ``--json`` writes the records.
 """
 from __future__ import annotations
 
@@ -136,6 +138,39 @@ def _run_slope(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_touch(args: argparse.Namespace) -> int:
+    import json
+
+    from hexa_sim.environment import Environment
+
+    from ..experiments.touch_task import TouchTask, run_touch
+
+    if args.iterations < 1:
+        print(f"hexa experiment touch: --iterations must be >= 1, got {args.iterations}", file=sys.stderr)
+        return 2
+    try:
+        env = Environment(kind=args.environment, height=args.height, slope=args.slope, direction=args.direction,
+                          stiffness=args.stiffness, damping=args.damping)
+        task = TouchTask(environment=env, force_desired=args.force_desired, law=args.law,
+                         iterations=args.iterations, initial=args.initial)
+    except ValueError as err:
+        print(f"hexa experiment touch: {err}", file=sys.stderr)
+        return 2
+    bar, tick = _progress_bar(task.iterations, "touch trials")
+    with bar:
+        result = run_touch(task, progress=lambda k: tick())
+    print(f"{'it':>3} {'B_d [N s/m]':>12} {'K_d [N/m]':>10} {'peak [N]':>9} {'final [N]':>10} {'contact':>8} "
+          f"{'losses':>7}")
+    for r in result.records:
+        print(f"{r.iteration:3d} {r.damping:12.1f} {r.stiffness:10.2f} {r.peak_force:9.2f} {r.final_force:10.3f} "
+              f"{r.contact_share_final:8.0%} {r.contact_losses:7d}")
+    print(f"wall time {result.ilc.wall_time:.1f} s")
+    if args.json is not None:
+        args.json.write_text(json.dumps(result.as_dicts(), indent=1) + "\n")
+        print(f"records: {args.json.resolve()}")
+    return 0
+
+
 def register(sub) -> None:
     parser = sub.add_parser("experiment", help="run one of the paper's experiments on the simulator",
                             description=__doc__)
@@ -156,3 +191,19 @@ def register(sub) -> None:
     slope.add_argument("--stiffness", type=float, help="K_d of z [N/m] (default: learnt first)")
     slope.add_argument("--force", type=float, help="f_d along z [N] on the plate (default: the study's 0.5 N)")
     slope.set_defaults(func=_with_simulator(_run_slope))
+    touch = kinds.add_parser("touch", help="the impedance learning on one obstacle, judged as a touch (per iteration: "
+                                           "first-contact peak, final force, contact kept)")
+    touch.add_argument("--environment", choices=("flat", "slope"), default="flat", help="the obstacle's kind")
+    touch.add_argument("--height", type=float, default=-0.337,
+                       help="its height at x = y = 0 in base_link [m] (the tool's bottom at home: -0.335)")
+    touch.add_argument("--stiffness", type=float, default=5000.0, help="its contact stiffness [N/m]")
+    touch.add_argument("--damping", type=float, default=50.0, help="its contact damping [N s/m]")
+    touch.add_argument("--slope", type=float, default=0.0, help="its tilt [rad] (environment slope)")
+    touch.add_argument("--direction", type=float, default=0.0, help="the azimuth it falls toward [rad]")
+    touch.add_argument("--force-desired", type=float, default=0.3, help="f_d up on the plate [N] (default 0.3)")
+    touch.add_argument("--law", choices=("gradient", "normalised"), default="normalised", help="the learning law")
+    touch.add_argument("--iterations", type=int, default=15, help="learning trials (default 15)")
+    touch.add_argument("--initial", type=float, default=1.0,
+                       help="B_d^1 = K_d^1 in the paper's units, N s/mm and N/mm (default 1)")
+    touch.add_argument("--json", type=Path, help="write one record per iteration to this file (a JSON array)")
+    touch.set_defaults(func=_with_simulator(_run_touch))

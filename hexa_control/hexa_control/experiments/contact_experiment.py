@@ -154,13 +154,15 @@ def z_impedance(kinematics: HexaKinematics, damping: float, stiffness: float, **
 
 
 def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, setup: ContactSetup | None = None,
-            keep=(1, 10, 20, 40), kinematics: HexaKinematics | None = None, progress=None) -> IlcRun:
+            keep=(1, 10, 20, 40), kinematics: HexaKinematics | None = None, progress=None,
+            force_desired: float = 0.0) -> IlcRun:
     """``iterations`` touch trials learning B_d and K_d of z from B_d^1 = K_d^1 = ``initial`` in the paper's units
-    (N s/mm, N/mm; x 1000 in SI). ``progress(k)`` is called after each iteration.
+    (N s/mm, N/mm; x 1000 in SI) toward f_d = ``force_desired`` [N] up on the plate (the paper's: 0).
+    ``progress(k)`` is called after each iteration.
     """
     setup = setup or ContactSetup()
     kin = kinematics or HexaKinematics()
-    imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial)
+    imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial, force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
     start = time.perf_counter()
     loop = ClosedLoop.of(contact_parameters(setup, imp, ilc or IlcParams(), iterations))
     while len(loop.trials) < iterations:
