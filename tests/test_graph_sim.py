@@ -195,6 +195,7 @@ def test_unreachable_reference_holds_the_last_valid_one(tmp_path, observer):
         # demo beside the graph), five runs: mean within 0.002-0.063 mm, single readings within 0.98-2.43 mm
         print(f"held plate: mean off by {np.abs(held.mean(axis=0) - target[:3]).max() * 1e3:.3f} mm, single readings "
               f"by up to {np.abs(held - target[:3]).max() * 1e3:.3f} mm")
+        assert np.abs(held.mean(axis=0) - target[:3]).max() < 1e-3, "the plate must hold still"
         assert np.abs(held - target[:3]).max() < 3e-3
         msgs = [s.message for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
                 if s.name.endswith("hexa_kinematics")]
