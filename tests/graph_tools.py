@@ -18,11 +18,12 @@ from hexa_control.experiments.report import pose_series as poses
 from hexa_control.experiments.report import resample
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
+from hexa_msgs_py.convert import stamp_to_seconds
 from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.probe import Probe
 
 __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_and_wait_for_zero_volts", "start",
-           "assert_clean_exit", "poses", "joints", "tracking_error", "cpu_seconds",
+           "assert_clean_exit", "last_stamp", "poses", "joints", "tracking_error", "cpu_seconds",
            "wait_until"]
 
 
@@ -124,6 +125,11 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
     tails = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")][-15:] for label in bad}
     assert not bad, "\n".join(f"{label} exited with {code}:\n  " + "\n  ".join(tails[label])
                                for label, code in bad.items())
+
+
+def last_stamp(probe: Probe, topic: str = names.JOINT_STATES) -> float:
+    """The newest stamp [s] ``probe`` received on ``topic`` (-inf before the first)."""
+    return max((stamp_to_seconds(m.header.stamp) for _, m in probe.take(topic)), default=-np.inf)
 
 
 def tracking_error(actual, desired, t_from: float, t_to: float) -> np.ndarray:

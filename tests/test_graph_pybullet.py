@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
-from graph_tools import assert_clean_exit, joints, poses, sim_graph, start, tracking_error, wait_until
+from graph_tools import assert_clean_exit, joints, last_stamp, poses, sim_graph, start, tracking_error, wait_until
 from sensor_msgs.msg import JointState
 
 from hexa_description import load_geometry
@@ -41,11 +41,6 @@ def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
         return False
     positions = joints([(0.0, m) for m in recent])[1]
     return bool(np.all(np.ptp(positions, axis=0) <= 1.01 * 0.006405358))
-
-
-def last_stamp(observer: Probe, topic: str) -> float:
-    """The newest stamp [s] received on ``topic`` (-inf before the first)."""
-    return max((stamp_to_seconds(m.header.stamp) for _, m in observer.take(topic)), default=-np.inf)
 
 
 def wrenches(observer: Probe, seconds: float) -> np.ndarray:

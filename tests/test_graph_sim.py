@@ -11,6 +11,7 @@ from graph_tools import (
     assert_clean_exit,
     joints,
     kill_and_wait_for_zero_volts,
+    last_stamp,
     poses,
     sim_graph,
     start,
@@ -25,7 +26,7 @@ from hexa_control.experiments.report import resample
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.cli.bag import BagRecorder, play_bag
-from hexa_msgs_py.convert import pose_to_msg, stamp_to_seconds
+from hexa_msgs_py.convert import pose_to_msg
 from hexa_msgs_py.probe import Probe, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -50,11 +51,6 @@ def test_helix_tracking_and_live_gains(tmp_path, composed):
         helix_tracking_and_live_gains(tmp_path, observer, composed)
     finally:
         observer.close()
-
-
-def last_stamp(observer: Probe, topic: str = names.JOINT_STATES) -> float:
-    """The newest stamp [s] received on ``topic`` (-inf before the first)."""
-    return max((stamp_to_seconds(m.header.stamp) for _, m in observer.take(topic)), default=-np.inf)
 
 
 def helix_tracking_and_live_gains(tmp_path, observer, composed):
