@@ -10,28 +10,23 @@ import pytest
 
 from hexa_control.experiments.contact_experiment import TrialRun
 from hexa_control.experiments.touch_task import TouchTask, run_touch, touch_record
-from hexa_control.ilc import IterationLog
 from hexa_msgs_py.cli.main import main as hexa_main
 from hexa_sim.environment import Environment
 
 RATE = 200.0
 
 
-def synthetic(contact: np.ndarray, fz: np.ndarray) -> TrialRun:
-    """A trial trace of ``len(contact)`` ticks: true contact where ``contact`` (1 N along z), F/T F_z ``fz``."""
+def synthetic(contact: np.ndarray, fz: np.ndarray, true_fz: np.ndarray | None = None) -> TrialRun:
+    """A trial trace of ``len(contact)`` ticks: F/T F_z ``fz``, the true contact force's z ``true_fz`` (default
+    1 N where ``contact``).
+    """
     n = len(contact)
     zeros = np.zeros((n, 6))
-    force = np.column_stack([np.zeros(n), np.zeros(n), fz])
+    column = lambda z: np.column_stack([np.zeros(n), np.zeros(n), z])  # noqa: E731
+    true = column(contact * 1.0 if true_fz is None else true_fz)
     return TrialRun(time=np.arange(n) / RATE, desired=zeros, current=zeros, reference=zeros, true_pose=zeros,
-                    force=force, torque=np.zeros((n, 3)), true_force=force * 0 + contact[:, None] * [0, 0, 1.0],
-                    damping=np.full(n, 100.0), stiffness=np.full(n, 0.1))
-
-
-def log(iteration: int = 3) -> IterationLog:
-    six = np.array([0.0, 0.0, 250.0, 0.0, 0.0, 0.0])
-    return IterationLog(iteration=iteration, damping=six, stiffness=six / 2, next_damping=six, next_stiffness=six,
-                        peak_force=six, final_force=six, position_error=six, beta=(1.0, 1.0),
-                        check=(six, six), contact=10)
+                    force=column(fz), torque=np.zeros((n, 3)), true_force=true, damping=np.full(n, 100.0),
+                    stiffness=np.full(n, 0.1))
 
 
 def test_a_bouncing_touch_is_judged_by_its_first_contact_losses_and_the_last_second():
@@ -39,19 +34,22 @@ def test_a_bouncing_touch_is_judged_by_its_first_contact_losses_and_the_last_sec
     t = np.arange(int(4 * RATE)) / RATE
     contact = ((t >= 1.0) & (t < 1.5)) | ((t >= 1.7) & (t < 3.5)) | (t >= 3.6)
     fz = np.where(contact, 0.3, 0.0)
-    fz[int(1.2 * RATE)] = -2.5   # the knock, in the first contact (|F_z| counts)
-    fz[int(2.0 * RATE)] = 4.0    # a larger one later: not the first contact's
-    rec = touch_record(log(), synthetic(contact, fz))
+    true_fz = fz.copy()
+    fz[int(1.2 * RATE)] = -2.5      # the knock, in the first contact, as the F/T reads it (|F_z| counts) ...
+    true_fz[int(1.2 * RATE)] = 1.8  # ... and as the surface felt it
+    fz[int(2.0 * RATE)] = true_fz[int(2.0 * RATE)] = 4.0    # a larger one later: not the first contact's
+    rec = touch_record(3, 250.0, 125.0, synthetic(contact, fz, true_fz))
     assert rec.iteration == 3 and rec.damping == 250.0 and rec.stiffness == 125.0
-    assert rec.peak_force == 2.5
+    assert (rec.peak_force, rec.peak_force_ft) == (1.8, 2.5)
     assert rec.contact_losses == 2
     assert rec.contact_share_final == pytest.approx(0.9)            # 0.1 s of the last second free
     assert rec.final_force == pytest.approx(0.8 * 0.3)              # the last 0.5 s: 0.4 s of it at 0.3 N
 
 
 def test_no_contact_is_no_peak_and_no_share():
-    rec = touch_record(log(), synthetic(np.zeros(400, dtype=bool), np.zeros(400)))
-    assert (rec.peak_force, rec.contact_losses, rec.contact_share_final, rec.final_force) == (0.0, 0, 0.0, 0.0)
+    rec = touch_record(3, 250.0, 125.0, synthetic(np.zeros(400, dtype=bool), np.zeros(400)))
+    assert (rec.peak_force, rec.peak_force_ft, rec.contact_losses, rec.contact_share_final, rec.final_force) == (
+        0.0, 0.0, 0, 0.0, 0.0)
 
 
 @pytest.mark.slow
@@ -62,12 +60,21 @@ def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
     records = json.loads(out.read_text())
     assert [r["iteration"] for r in records] == [1, 2]
     assert set(records[0]) >= {"iteration", "damping", "stiffness", "peak_force", "final_force",
-                                "contact_share_final", "contact_losses"}
-    # the first trial presses the stiff obstacle with B_d = K_d = 1000: in contact at the end, well above f_d
-    assert records[0]["contact_share_final"] == 1.0 and records[0]["final_force"] > 1.0
+                                "contact_share_final", "contact_losses", "peak_force_ft"}
+    # the first trial knows no surface: it meets the stiff obstacle at x_d's speed and knocks well above f_d; the
+    # second stops at its touch and stays on the surface through the last second
+    assert records[0]["peak_force"] > 1.0
+    assert records[1]["contact_share_final"] >= 0.95
     # the same task from Python gives the same records
     python = run_touch(TouchTask(environment=Environment(kind="flat", height=-0.339, stiffness=20000.0), iterations=2))
     assert python.as_dicts() == records
+
+
+@pytest.mark.graph
+def test_the_touch_through_the_graph_is_the_in_process_touch(capsys):
+    assert hexa_main(["experiment", "touch", "--iterations", "2", "--graph"]) == 0
+    out = capsys.readouterr().out
+    assert "the graph's records are identical to the in-process ones" in out
 
 
 def test_the_touch_command_refuses_a_bad_obstacle_and_iterations(capsys):
@@ -75,3 +82,5 @@ def test_the_touch_command_refuses_a_bad_obstacle_and_iterations(capsys):
     assert "has no slope" in capsys.readouterr().err
     assert hexa_main(["experiment", "touch", "--iterations", "0"]) == 2
     assert "--iterations must be >= 1" in capsys.readouterr().err
+    assert hexa_main(["experiment", "touch", "--bag", "somewhere"]) == 2
+    assert "--bag needs --graph" in capsys.readouterr().err

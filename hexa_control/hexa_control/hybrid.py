@@ -24,6 +24,7 @@ from scipy.spatial.transform import Rotation
 
 from hexa_msgs_py.spec import spec
 
+from .approach import ApproachLog, ApproachParams, GuardedApproach
 from .ilc import IlcParams, ImpedanceLearning, IterationLog
 from .impedance import Admittance, ImpedanceParams
 from .safety import ForceSafety, ReferenceShaper, SafetyParams
@@ -59,9 +60,12 @@ class HybridSupervisor:
     """One supervisor. ``reachable(pose) -> bool`` is the workspace check (HexaKinematics.inverse's mask)."""
 
     def __init__(self, impedance: ImpedanceParams, safety: SafetyParams, ilc: IlcParams,
-                 reachable: Callable[[np.ndarray], bool], params: SupervisorParams | None = None) -> None:
+                 reachable: Callable[[np.ndarray], bool], params: SupervisorParams | None = None,
+                 approach: ApproachParams | None = None) -> None:
         self.params = params or SupervisorParams()
         self.admittance = Admittance(impedance)
+        self.approach_log: ApproachLog | None = None
+        self.set_approach_params(approach or ApproachParams())
         self.learning = ImpedanceLearning(ilc, impedance.damping, impedance.stiffness, impedance.selection)
         self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
         self.safety = ForceSafety(safety)
@@ -83,6 +87,7 @@ class HybridSupervisor:
         projected = self.admittance.set_params(impedance)
         self.learning.reset(impedance.damping, impedance.stiffness)
         self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+        self.set_approach_params(self.approach.params)
         return projected
 
     def set_learning_params(self, ilc: IlcParams) -> None:
@@ -90,6 +95,13 @@ class HybridSupervisor:
         damping, stiffness, iteration = self.learning.damping, self.learning.stiffness, self.learning.iteration
         self.learning = ImpedanceLearning(ilc, damping, stiffness, self.admittance.selection)
         self.learning.iteration = iteration
+
+    def set_approach_params(self, approach: ApproachParams) -> None:
+        """A new approach (what it learnt is forgotten): it guards the translational force axes with f_d != 0."""
+        f_d = np.asarray(self.admittance.params.force_desired, dtype=float)
+        translational = np.arange(6) < 3
+        self.approach = GuardedApproach(approach, self.admittance.selection.astype(bool) & translational & (f_d != 0),
+                                        np.sign(f_d))
 
     def set_safety_params(self, safety: SafetyParams) -> None:
         self.safety.params = safety
@@ -105,6 +117,7 @@ class HybridSupervisor:
         self.safety.reset()
         self._hold = None
         self.admittance.reset()
+        self.approach.reset()
 
     # --- the control step --------------------------------------------------------------------------------
     def step(self, desired, current, wrench, dt: float) -> np.ndarray:
@@ -123,7 +136,13 @@ class HybridSupervisor:
             if self._hold is None:
                 self._hold = (self.shaper.last if self.shaper.last is not None else x_c) + self.safety.retraction
             return self.shaper.shape(self._hold, dt)
-        offset = self.admittance.step(f_a, dt)
+        adm, approach = self.admittance, self.approach
+        if approach.active:   # x_d of the guarded axes replaced by the approach's reference
+            task = adm.to_task(x_d)
+            x_d = x_d + adm.to_base(approach.step(task, adm.to_task(x_c), adm.to_task(f_a), dt) - task)
+            offset = adm.step(f_a, dt, engaged=~approach.guarded | approach.touched)
+        else:
+            offset = adm.step(f_a, dt)
         reference = self.shaper.shape(x_d + offset, dt)
         self._learn(x_d, x_c, state, dt)
         return reference
@@ -152,10 +171,12 @@ class HybridSupervisor:
         Returns whether the offset was cleared.
         """
         self.learning.begin_trial()
+        self.approach.begin_trial()
         self._touched = False
         free = self.safety.state == "free"
         if free:
             self.admittance.reset()
+            self.approach.reset()
         return free
 
     def end_trial(self, restart: bool = True) -> IterationLog | None:
@@ -164,8 +185,14 @@ class HybridSupervisor:
         that was reset). Without it the motion goes on where it is (a robot still pressing keeps its offset).
         """
         log = self.learning.end_trial() if self.params.learning else None
+        if self.params.learning and self.approach.active:
+            self.approach_log = self.approach.end_trial()
+            lifted = self.approach_log.lifted
+            if lifted.any():   # the held force lifted the plate off: a stiffer impedance (zeta kept) next time
+                self.learning.stiffen(lifted, 2.0)
         self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
         if restart:
+            self.approach.reset()
             self.admittance.reset()
             self.shaper.reset()
             self._reset_motion()

@@ -184,6 +184,14 @@ class ImpedanceLearning:
         self.stiffness = self._bounded(self.stiffness + weight * d_k * sel, p.stiffness_bounds)
         return check
 
+    def stiffen(self, axes: np.ndarray, factor: float) -> None:
+        """K_d x ``factor`` and B_d x sqrt(``factor``) on ``axes`` (the damping ratio of eq. 26 kept), within the
+        bounds.
+        """
+        axes = np.asarray(axes, dtype=bool) & self.selection
+        self.stiffness[axes] = np.clip(self.stiffness[axes] * factor, *self.params.stiffness_bounds)
+        self.damping[axes] = np.clip(self.damping[axes] * np.sqrt(factor), *self.params.damping_bounds)
+
     def end_trial(self) -> IterationLog:
         """Learn from the trial just observed (quantity 'mean' or 'end'), log it and start the next."""
         data = np.array(self._samples) if self._samples else np.zeros((0, 19))

@@ -182,16 +182,19 @@ class Admittance:
         """f_e = f_d - f_a in the task frame for a wrench f_a on the plate in {O} [N, N m]."""
         return np.asarray(self.params.force_desired, dtype=float) - self.to_task(wrench)
 
-    def step(self, wrench: np.ndarray, dt: float) -> np.ndarray:
-        """Advance x_i by ``dt`` [s] under the plate's wrench f_a in {O}; returns S x_i in {O} [m, rad]."""
+    def step(self, wrench: np.ndarray, dt: float, engaged: np.ndarray | None = None) -> np.ndarray:
+        """Advance x_i by ``dt`` [s] under the plate's wrench f_a in {O}; returns S x_i in {O} [m, rad]. Force axes
+        not ``engaged`` (6 bools; default all) keep x_i = 0 (a guarded approach before its touch).
+        """
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"dt must be > 0 s, got {dt}")
-        drive = -self.force_error(wrench) * self.selection   # f_a - f_d on the force axes (eq. 25)
+        active = self.selection if engaged is None else self.selection * engaged
+        drive = -self.force_error(wrench) * active   # f_a - f_d on the force axes (eq. 25)
         m, b, k = self.mass, self.damping, self.stiffness
         # backward Euler of m x'' + b x' + k x = drive
         self.rate = (m * self.rate + dt * (drive - k * self.offset)) / (m + dt * b + dt * dt * k)
-        self.offset = (self.offset + dt * self.rate) * self.selection
-        self.rate *= self.selection
+        self.offset = (self.offset + dt * self.rate) * active
+        self.rate *= active
         lim = self.params.max_offset
         norm = float(np.linalg.norm(self.offset[:3]))
         if norm > lim:

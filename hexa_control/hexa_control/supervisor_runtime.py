@@ -23,6 +23,7 @@ from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.spec import from_values, spec
 
+from .approach import ApproachParams
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams, IterationLog
 from .impedance import ImpedanceParams, impedance_defaults
@@ -98,10 +99,11 @@ class SupervisorRuntime:
 
     @classmethod
     def build(cls, impedance: ImpedanceParams, ilc: IlcParams, safety: SafetyParams, supervisor: SupervisorParams,
-              node: SupervisorNodeParams, kinematics: HexaKinematics) -> "SupervisorRuntime":
+              node: SupervisorNodeParams, kinematics: HexaKinematics,
+              approach: ApproachParams | None = None) -> "SupervisorRuntime":
         """The supervisor of these parameter sets, with the workspace check of ``kinematics``."""
         core = HybridSupervisor(impedance, safety, ilc, lambda pose: kinematics.inverse(pose, valid_mask=True)[1],
-                                supervisor)
+                                supervisor, approach)
         return cls(core, node.input_timeout, supervisor.learning, node)
 
     @classmethod
@@ -110,7 +112,7 @@ class SupervisorRuntime:
         return cls.build(from_values(ImpedanceParams, values, impedance_overrides(kinematics)),
                          from_values(IlcParams, values), from_values(SafetyParams, values),
                          from_values(SupervisorParams, values), from_values(SupervisorNodeParams, values),
-                         kinematics)
+                         kinematics, from_values(ApproachParams, values))
 
     @property
     def force_axes(self) -> bool:

@@ -17,6 +17,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from ..approach import APPROACH_MODES
 from ..position_loop import MODES
 
 
@@ -138,36 +139,64 @@ def _run_slope(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print_touch(records) -> None:
+    print(f"{'it':>3} {'B_d [N s/m]':>12} {'K_d [N/m]':>10} {'peak [N]':>9} {'(F/T)':>6} {'final [N]':>10} "
+          f"{'contact':>8} {'losses':>7}")
+    for r in records:
+        print(f"{r.iteration:3d} {r.damping:12.1f} {r.stiffness:10.2f} {r.peak_force:9.2f} {r.peak_force_ft:6.2f} "
+              f"{r.final_force:10.3f} {r.contact_share_final:8.0%} {r.contact_losses:7d}")
+
+
 def _run_touch(args: argparse.Namespace) -> int:
     import json
+    import tempfile
+    from dataclasses import asdict
 
     from hexa_sim.environment import Environment
 
-    from ..experiments.touch_task import TouchTask, run_touch
+    from ..experiments.touch_task import TouchTask, below_tool, run_touch
 
     if args.iterations < 1:
         print(f"hexa experiment touch: --iterations must be >= 1, got {args.iterations}", file=sys.stderr)
         return 2
+    if args.bag is not None and not args.graph:
+        print("hexa experiment touch: --bag needs --graph", file=sys.stderr)
+        return 2
+    obstacle = dict(kind=args.environment, slope=args.slope, direction=args.direction, stiffness=args.stiffness,
+                    damping=args.damping)
     try:
-        env = Environment(kind=args.environment, height=args.height, slope=args.slope, direction=args.direction,
-                          stiffness=args.stiffness, damping=args.damping)
+        if args.depth is not None:
+            env = below_tool(args.depth, **obstacle)
+        else:
+            env = Environment(height=TouchTask().environment.height if args.height is None else args.height,
+                              **obstacle)
         task = TouchTask(environment=env, force_desired=args.force_desired, law=args.law,
-                         iterations=args.iterations, initial=args.initial)
+                         iterations=args.iterations, initial=args.initial, approach=args.approach)
     except ValueError as err:
         print(f"hexa experiment touch: {err}", file=sys.stderr)
         return 2
+    print(f"obstacle: {env.kind} at {env.height:.5f} m, {env.stiffness:g} N/m; f_d = {task.force_desired} N, "
+          f"{task.law} law from {task.initial:g}, {task.approach} approach")
     bar, tick = _progress_bar(task.iterations, "touch trials")
     with bar:
         result = run_touch(task, progress=lambda k: tick())
-    print(f"{'it':>3} {'B_d [N s/m]':>12} {'K_d [N/m]':>10} {'peak [N]':>9} {'final [N]':>10} {'contact':>8} "
-          f"{'losses':>7}")
-    for r in result.records:
-        print(f"{r.iteration:3d} {r.damping:12.1f} {r.stiffness:10.2f} {r.peak_force:9.2f} {r.final_force:10.3f} "
-              f"{r.contact_share_final:8.0%} {r.contact_losses:7d}")
+    _print_touch(result.records)
     print(f"wall time {result.ilc.wall_time:.1f} s")
     if args.json is not None:
         args.json.write_text(json.dumps(result.as_dicts(), indent=1) + "\n")
         print(f"records: {args.json.resolve()}")
+    if args.graph:
+        from ..experiments.touch_graph import run_touch_graph  # rclpy and the launcher only when asked
+
+        with tempfile.TemporaryDirectory() as tmp:
+            graph = run_touch_graph(task, args.bag or Path(tmp) / "touch_bag")
+        print("through the node graph:")
+        _print_touch(graph)
+        same = [asdict(r) for r in graph] == result.as_dicts()
+        print("the graph's records are identical to the in-process ones" if same else
+              "the graph's records DIFFER from the in-process ones")
+        if not same:
+            return 1
     return 0
 
 
@@ -194,8 +223,13 @@ def register(sub) -> None:
     touch = kinds.add_parser("touch", help="the impedance learning on one obstacle, judged as a touch (per iteration: "
                                            "first-contact peak, final force, contact kept)")
     touch.add_argument("--environment", choices=("flat", "slope"), default="flat", help="the obstacle's kind")
-    touch.add_argument("--height", type=float, default=-0.337,
-                       help="its height at x = y = 0 in base_link [m] (the tool's bottom at home: -0.335)")
+    where = touch.add_mutually_exclusive_group()
+    where.add_argument("--height", type=float,
+                       help="its height at x = y = 0 in base_link [m] (default -0.337; the tool's nominal bottom "
+                            "at home: -0.335)")
+    where.add_argument("--depth", type=float,
+                       help="... or its depth below the tool resting at home [m] (measured on the plant first: "
+                            "the plate hangs about 1.3 mm below its nominal home)")
     touch.add_argument("--stiffness", type=float, default=5000.0, help="its contact stiffness [N/m]")
     touch.add_argument("--damping", type=float, default=50.0, help="its contact damping [N s/m]")
     touch.add_argument("--slope", type=float, default=0.0, help="its tilt [rad] (environment slope)")
@@ -205,5 +239,12 @@ def register(sub) -> None:
     touch.add_argument("--iterations", type=int, default=15, help="learning trials (default 15)")
     touch.add_argument("--initial", type=float, default=1.0,
                        help="B_d^1 = K_d^1 in the paper's units, N s/mm and N/mm (default 1)")
+    touch.add_argument("--approach", choices=APPROACH_MODES, default="guarded",
+                       help="the force axis: 'guarded' learns the surface and the approach speed, then holds f_d "
+                            "(default); 'follow' is the paper's impedance from the start")
     touch.add_argument("--json", type=Path, help="write one record per iteration to this file (a JSON array)")
+    touch.add_argument("--graph", action="store_true",
+                       help="also run it through the launched lockstep node graph, judged from its bag, and compare")
+    touch.add_argument("--bag", type=Path, help="with --graph: record the bag here (a new directory; default: a "
+                                                "temporary one)")
     touch.set_defaults(func=_with_simulator(_run_touch))

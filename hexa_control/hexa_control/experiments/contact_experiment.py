@@ -26,6 +26,7 @@ from hexa_msgs_py.spec import to_values
 from hexa_sim.environment import Environment
 from hexa_sim.plant_params import PlantParams
 
+from ..approach import ApproachParams
 from ..hybrid import SupervisorParams
 from ..ilc import IlcParams, IterationLog
 from ..impedance import ImpedanceParams, impedance_defaults
@@ -95,6 +96,7 @@ class ContactSetup:
     # at half the HEX-E's 200 N range, not at the supervisor's default
     safety: SafetyParams = field(default_factory=lambda: SafetyParams(collision_force=100.0))
     supervisor: SupervisorParams = field(default_factory=SupervisorParams)
+    approach: ApproachParams = field(default_factory=ApproachParams)
     ft_noise_scale: float = 1.0
 
 
@@ -105,7 +107,7 @@ def contact_parameters(setup: ContactSetup, impedance: ImpedanceParams, ilc: Ilc
     params["hexa_plant"] |= PlantParams.environment_values(setup.environment) | {
         "ft_noise_scale": setup.ft_noise_scale}
     params["hexa_supervisor"] |= (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
-                                  | to_values(setup.supervisor))
+                                  | to_values(setup.supervisor) | to_values(setup.approach))
     return params
 
 

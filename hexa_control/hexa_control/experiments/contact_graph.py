@@ -31,13 +31,15 @@ BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.P
 
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
                       setup: ContactSetup | None = None, timeout: float = 120.0, echo=print,
-                      node_log=lambda line: None) -> list[dict[str, str]]:
-    """Launch the graph, run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial`` (paper units), record
-    ``bag`` (a new directory); returns the supervisor's iteration logs ({key: value} of its ~/iteration
-    messages). ``node_log`` hears the nodes' output. RuntimeError when a trial takes longer than ``timeout`` [s].
+                      node_log=lambda line: None, force_desired: float = 0.0) -> list[dict[str, str]]:
+    """Launch the graph, run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial`` (paper units) toward
+    f_d = ``force_desired`` [N] up on the plate, record ``bag`` (a new directory); returns the supervisor's
+    iteration logs ({key: value} of its ~/iteration messages). ``node_log`` hears the nodes' output. RuntimeError
+    when a trial takes longer than ``timeout`` [s].
     """
     setup = setup or ContactSetup()
-    imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial)
+    imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial,
+                      force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
     params = contact_parameters(setup, imp, ilc or IlcParams(), trials)
     probe = Probe({ITERATION_TOPIC: DiagnosticArray})
     logs = lambda: [{v.key: v.value for v in d.status[0].values} for _, d in probe.take(ITERATION_TOPIC)]  # noqa

@@ -36,7 +36,16 @@ from .contact_graph import run_contact_graph
 from .contact_study import format_contact_tables
 from .motor_experiments import settle_stop_drift
 from .position_study import PAPER_TABLE3, format_tables
-from .report import joint_series, plot_helix_tracking, plot_plant_experiments, pose_series, resample, save_image
+from .report import (
+    joint_series,
+    plot_helix_tracking,
+    plot_plant_experiments,
+    plot_touch,
+    pose_series,
+    resample,
+    save_image,
+)
+from .touch_task import TouchResult, TouchTask, run_touch
 
 GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the learning run through the graph
 
@@ -116,8 +125,20 @@ def run_plant_experiments(report_dir: Path) -> None:
         save_image(report_dir / "pybullet_robot.png", plant.render(640, 480))
 
 
+def format_touch(result: TouchResult) -> str:
+    """The touch task's records as a table."""
+    env = result.task.environment
+    head = (f"{env.kind} obstacle at {env.height * 1e3:.1f} mm, {env.stiffness:g} N/m; f_d = "
+            f"{result.task.force_desired} N; {result.task.law} law from {result.task.initial:g}; "
+            f"{result.task.approach} approach\n"
+            "  it  B_d [N s/m]  K_d [N/m]  peak true [N]  peak F/T [N]  final [N]  contact share  losses")
+    rows = [f"{r.iteration:4d} {r.damping:12.1f} {r.stiffness:10.1f} {r.peak_force:14.2f} {r.peak_force_ft:13.2f} "
+            f"{r.final_force:10.3f} {r.contact_share_final:14.0%} {r.contact_losses:7d}" for r in result.records]
+    return "\n".join([head, *rows])
+
+
 def write_index(folder: Path, helix: tuple[float, float], position: dict, contact: dict, graph_trials: list,
-                differing: list[int], wall: float) -> Path:
+                differing: list[int], touch: TouchResult, wall: float) -> Path:
     """report/index.md: the tables (ours beside the paper's) and the figures of this run."""
     study = position["study"]
     table3 = study.helix
@@ -134,7 +155,7 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
                  f"its iteration logs DIFFER from the in-process run's in trials {differing}")
     figures = ["helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png", "position_sysid.png",
                "position_steps.png", "position_helix.png", "ilc_force.png", "ilc_parameters.png", "slope.png",
-               "bag_contact.png"]
+               "bag_contact.png", "touch.png"]
     text = f"""# hexa: the paper reproduced on the simulated robot
 
 Made by `make demo` in {wall / 60:.1f} min. Paper: B.-P. Huynh, C.-W. Wu, Y.-L. Kuo, Force/Position Hybrid Control
@@ -168,6 +189,13 @@ The {GRAPH_SET[0]} law from B_d^1 = K_d^1 = {GRAPH_SET[1]:g} through the lockste
 `contact_bag/`, figures by `hexa report report/contact_bag`); {agreement}:
 ```
 {trials}
+```
+
+## The touch task (`hexa experiment touch`, beyond the paper)
+The guarded approach learns where the surface is and how fast to meet it, then holds f_d (README "The touch";
+`touch.png`: the force over iterations 1, 5 and 15, and the figures per iteration):
+```
+{format_touch(touch)}
 ```
 
 ## Figures
@@ -212,7 +240,14 @@ def main(argv: list[str] | None = None) -> None:
           f"the graph's iteration logs differ from the in-process ones in trials {differing}")
     for f in write_bag_report(read_bag(bag), args.report):
         print(f"report: {f.resolve()}")
-    index = write_index(args.report, helix, position, contact, graph_trials, differing, time.monotonic() - t0)
+    print()
+    print("the touch task (hexa experiment touch, its defaults) ...", flush=True)
+    touch = run_touch(TouchTask())
+    print(format_touch(touch))
+    plot_touch(args.report / "touch.png", touch)
+    print(f"report: {(args.report / 'touch.png').resolve()}")
+    index = write_index(args.report, helix, position, contact, graph_trials, differing, touch,
+                        time.monotonic() - t0)
     print(f"report: {index.resolve()}  ({(time.monotonic() - t0) / 60:.1f} min)")
 
 

@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_seconds  # noqa: E402
 
-__all__ = ["plot_bag_contact", "plot_ilc_force", "plot_ilc_parameters", "plot_slope",
+__all__ = ["plot_bag_contact", "plot_ilc_force", "plot_ilc_parameters", "plot_slope", "plot_touch",
            "plot_helix_modes", "plot_helix_tracking", "plot_plant_experiments", "plot_steps", "plot_sysid", "resample",
            "pose_series", "joint_series", "save_image"]
 
@@ -207,6 +207,31 @@ def plot_ilc_parameters(path: Path, runs: dict) -> None:
     axes[1].set(xlabel="iteration", ylabel="K_d [N/mm]", title="stiffness (Fig. 24)")
     axes[2].axhline(1.4303, color="k", lw=0.6, ls="--")
     axes[2].set(xlabel="iteration", ylabel="force [N]", title="final (solid) and peak (dotted) force; paper 1.43 N")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    _save(fig, path)
+
+
+def plot_touch(path: Path, result, shown=(1, 5, 15)) -> None:
+    """The touch task (``result`` a touch_task.TouchResult): F_z (F/T) and the true contact force over the trial
+    of the ``shown`` iterations; the peak and final force per iteration beside f_d.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(14, 4.5))
+    for k in shown:
+        trace = result.ilc.traces.get(k)
+        if trace is None:
+            continue
+        line, = axes[0].plot(trace.time, trace.force[:, 2], lw=0.6, alpha=0.7, label=f"iteration {k}: F/T")
+        axes[0].plot(trace.time, trace.true_force[:, 2], lw=1.2, color=line.get_color(), label=f"iteration {k}: true")
+    axes[0].axhline(result.task.force_desired, color="k", lw=0.6, ls="--")
+    axes[0].set(xlabel="t [s]", ylabel="F_z on the plate [N]", title="force over the trial (dashed: f_d)")
+    its = [r.iteration for r in result.records]
+    axes[1].plot(its, [r.peak_force for r in result.records], marker=".", label="peak of the first contact (true)")
+    axes[1].plot(its, [r.final_force for r in result.records], marker=".", label="final (F/T, last 0.5 s)")
+    axes[1].plot(its, [r.contact_share_final for r in result.records], marker=".", ls=":",
+                 label="contact share of the last 1 s")
+    axes[1].axhline(result.task.force_desired, color="k", lw=0.6, ls="--")
+    axes[1].set(xlabel="iteration", ylabel="force [N] | share", title="per iteration (dashed: f_d)")
     for ax in axes:
         ax.legend(fontsize=7)
     _save(fig, path)

@@ -3,8 +3,11 @@ told of (it has only the F/T sensor and the encoders), judged per iteration as a
 the first contact knocks, the force held at the end, and whether the plate stays on the surface.
 
 Each trial is the contact experiment's touch (:class:`~.contact_experiment.TouchTrial`: 14 mm down in 2 s, a 2 s
-dwell) run by the lockstep sim graph in one process; the simulator's true contact force tells contact apart
-(the judging only: the controller never sees it).
+dwell) run by the lockstep sim graph in one process. The force axis approaches as ``approach`` says
+(hexa_control.approach: 'guarded', the default, learns where the surface is and how fast to meet it; 'follow' is
+the paper's impedance from the start). The simulator's true contact force tells contact apart and measures the
+knock (the judging only: the controller never sees it); the F/T sensor's noise (0.15 N RMS on F_z) would add about
+0.5 N to any peak of its reading over a dwell, so its peak is reported beside the true one.
 """
 from __future__ import annotations
 
@@ -12,13 +15,17 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment
 
-from ..ilc import IlcParams, IterationLog
-from .contact_experiment import ContactSetup, IlcRun, TrialRun, run_ilc
+from ..approach import ApproachParams
+from ..ilc import IlcParams
+from .closed_loop import ClosedLoop
+from .contact_experiment import SETTLE, ContactSetup, IlcRun, TrialRun, contact_parameters, run_ilc, z_impedance
 
-__all__ = ["FINAL_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "touch_record", "run_touch"]
+__all__ = ["FINAL_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool", "tool_at_rest",
+           "touch_record", "touch_setup", "run_touch"]
 
 FINAL_WINDOW = 0.5   # [s] at the end of a trial: the final force is F_z's mean over it (as the learning's)
 SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged over it
@@ -26,8 +33,8 @@ SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged ov
 
 @dataclass(frozen=True)
 class TouchTask:
-    """The obstacle, f_d [N] (up on the plate), the learning law, the iterations and B_d^1 = K_d^1 in the paper's
-    units (N s/mm, N/mm).
+    """The obstacle, f_d [N] (up on the plate), the learning law, the iterations, B_d^1 = K_d^1 in the paper's
+    units (N s/mm, N/mm) and the force axis's approach (hexa_control.approach.APPROACH_MODES).
     """
 
     environment: Environment = field(default_factory=lambda: Environment(kind="flat", height=-0.337))
@@ -35,13 +42,15 @@ class TouchTask:
     law: str = "normalised"
     iterations: int = 15
     initial: float = 1.0
+    approach: str = "guarded"
 
 
 @dataclass(frozen=True)
 class TouchRecord:
-    """One iteration, z only, SI: the B_d [N s/m] and K_d [N/m] it ran with; the largest |F_z| during the first
-    contact [N]; F_z's mean over the last FINAL_WINDOW [N]; the share of the last SHARE_WINDOW in contact; how many
-    times contact was lost after the first touch. F_z is the F/T reading in {O}.
+    """One iteration, z only, SI: the B_d [N s/m] and K_d [N/m] it ran with; the largest |F_z| of the true contact
+    force during the first contact [N] (and of the F/T reading, ``peak_force_ft``); the F/T F_z's mean over the
+    last FINAL_WINDOW [N]; the share of the last SHARE_WINDOW in contact; how many times contact was lost after the
+    first touch. F_z of the F/T reading is in {O}.
     """
 
     iteration: int
@@ -51,29 +60,53 @@ class TouchRecord:
     final_force: float
     contact_share_final: float
     contact_losses: int
+    peak_force_ft: float
 
 
-def touch_record(log: IterationLog, run: TrialRun) -> TouchRecord:
-    """The record of one trial: its learning ``log`` and its trace ``run``."""
+def tool_at_rest(kinematics: HexaKinematics | None = None) -> float:
+    """The height [m] in {O} of the tool's lowest point with the robot resting at home, measured on the plant
+    (free space, SETTLE s and as long again): the plate hangs below its reference by the gearboxes' play and the
+    loops' static error under gravity (about 1 mm).
+    """
+    kin = kinematics or HexaKinematics()
+    setup = ContactSetup(environment=Environment(kind="free"))
+    loop = ClosedLoop.of(contact_parameters(setup, z_impedance(kin, 1000.0, 1000.0), IlcParams(), 1))
+    loop.run(2 * SETTLE)
+    inertia = load_geometry().inertia
+    return float(loop.plant.plate_pose()[2] + inertia.tool_offset[2] - inertia.tool_radius)
+
+
+def below_tool(depth: float, resting: float | None = None, **environment) -> Environment:
+    """An obstacle whose surface (at x = y = 0) is ``depth`` [m] below the tool at rest (``resting``, default
+    :func:`tool_at_rest`); ``environment``: the Environment's other fields (kind flat by default).
+    """
+    top = tool_at_rest() if resting is None else resting
+    return Environment(**{"kind": "flat", **environment, "height": top - depth})
+
+
+def touch_record(iteration: int, damping: float, stiffness: float, run: TrialRun) -> TouchRecord:
+    """The record of one trial: the iteration, the B_d [N s/m] and K_d [N/m] of z it ran with, its trace ``run``."""
     contact = np.linalg.norm(run.true_force, axis=1) > 0.0
     fz = run.force[:, 2]
     period = float(run.time[1] - run.time[0])
     end = float(run.time[-1]) + period
-    peak, losses = 0.0, 0
+    peak, peak_ft, losses = 0.0, 0.0, 0
     if contact.any():
         first = int(np.argmax(contact))
         left = np.flatnonzero(~contact[first:])   # samples after the first touch out of contact
         first_end = first + (int(left[0]) if left.size else len(contact) - first)
-        peak = float(np.abs(fz[first:first_end]).max())
+        peak = float(np.abs(run.true_force[first:first_end, 2]).max())
+        peak_ft = float(np.abs(fz[first:first_end]).max())
         losses = int(np.count_nonzero(contact[first:-1] & ~contact[first + 1:]))
-    return TouchRecord(iteration=log.iteration, damping=float(log.damping[2]), stiffness=float(log.stiffness[2]),
-                       peak_force=peak, final_force=float(fz[run.time >= end - FINAL_WINDOW - 1e-9].mean()),
+    return TouchRecord(iteration=iteration, damping=damping, stiffness=stiffness, peak_force=peak,
+                       final_force=float(fz[run.time >= end - FINAL_WINDOW - 1e-9].mean()),
                        contact_share_final=float(contact[run.time >= end - SHARE_WINDOW - 1e-9].mean()),
-                       contact_losses=losses)
+                       contact_losses=losses, peak_force_ft=peak_ft)
 
 
 @dataclass(frozen=True)
 class TouchResult:
+    task: TouchTask
     records: list[TouchRecord]
     ilc: IlcRun
 
@@ -81,9 +114,16 @@ class TouchResult:
         return [asdict(r) for r in self.records]
 
 
+def touch_setup(task: TouchTask) -> ContactSetup:
+    """The contact setup of the task: the touch trial, its obstacle and its approach."""
+    return ContactSetup(environment=task.environment, approach=ApproachParams(approach=task.approach))
+
+
 def run_touch(task: TouchTask, progress=None, kinematics: HexaKinematics | None = None) -> TouchResult:
     """The task's learning, in-process; ``progress(k)`` after each iteration."""
-    run = run_ilc(task.initial, IlcParams(law=task.law), task.iterations, ContactSetup(environment=task.environment),
+    run = run_ilc(task.initial, IlcParams(law=task.law), task.iterations, touch_setup(task),
                   keep=range(1, task.iterations + 1), kinematics=kinematics, progress=progress,
                   force_desired=task.force_desired)
-    return TouchResult([touch_record(log, run.traces[log.iteration]) for log in run.logs], run)
+    records = [touch_record(log.iteration, float(log.damping[2]), float(log.stiffness[2]), run.traces[log.iteration])
+               for log in run.logs]
+    return TouchResult(task, records, run)

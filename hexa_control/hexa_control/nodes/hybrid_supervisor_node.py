@@ -43,6 +43,7 @@ from hexa_msgs_py.lockstep import LastAnswer, StampSync
 from hexa_msgs_py.node import OK, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
+from ..approach import ApproachParams
 from ..hybrid import SupervisorParams
 from ..ilc import IlcParams
 from ..impedance import ImpedanceParams
@@ -65,7 +66,8 @@ class HybridSupervisorNode(Node):
         ilc = declare(self, IlcParams, on_change=lambda p: self.core.set_learning_params(p)).value
         safety = declare(self, SafetyParams, on_change=lambda p: self.core.set_safety_params(p)).value
         sup = declare(self, SupervisorParams, on_change=lambda p: self.runtime.set_supervisor_params(p)).value
-        self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin)
+        approach = declare(self, ApproachParams, on_change=lambda p: self.core.set_approach_params(p)).value
+        self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin, approach)
         self.core = self.runtime.core
         self._impedance = imp
         self._sync = StampSync(("desired", "current", "wrench"))

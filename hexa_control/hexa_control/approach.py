@@ -1,0 +1,166 @@
+"""The guarded approach of the force axes, learnt over trials (beyond the paper; OUR CHOICE, README "The touch").
+
+The paper's impedance (eq. 25) acts from the trial's start: the plate follows x_d into the surface and the
+compliance offset x_i pushes it back as the force grows, so every touch knocks (the impact is set by the approach
+speed, which nothing learns) and a reference that keeps moving after the touch keeps pressing (x_i' ~ B_d x_d').
+In ``guarded`` mode each translational force axis of the task frame with f_d != 0 runs three phases instead:
+
+1. approach: the axis's reference a follows x_d (position control), but no closer to the learnt surface s than
+   ``margin`` at full speed; from there on it moves toward the surface at the learnt approach speed v;
+2. the touch: the force along f_d, low-passed at ``touch_cutoff_hz``, exceeds ``touch_force``: a stops there
+   (it still follows x_d away from the surface, when the task retreats), and the impedance starts, from x_i = 0,
+   to hold f_d (:class:`~.hybrid.HybridSupervisor`);
+3. x_d retreats more than ``margin`` + the touch's lag correction above where the touch was: the axis is free
+   again (approach).
+
+The surface is unknown: it is learnt from the touches (the obstacle's only trace the controller sees is the F/T
+reading and the encoders). After a trial with a touch at reference a_t, moving at v_t toward the surface:
+
+    s^{k+1} = a_t + u v_t lag            (the reference leads the plate by the position loop's lag)
+    margin^{k+1} = margin + v_t lag      (the lag correction is trusted to 100 %)
+    v^{k+1} = min(speed, max(min_speed, v_t clip(f_peak / max(peak^k, f_touch), 1/2, 2)))
+
+with peak^k the low-passed force's peak after the touch (a touch's peak grows with the speed it is met at).
+
+where u = sign(f_d) is the direction the surface pushes the plate. Without a learnt surface (the first trial) the
+axis approaches as x_d does. Units: m, m/s, N, s; the task frame of the impedance.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexa_msgs_py.spec import spec
+
+__all__ = ["APPROACH_MODES", "ApproachParams", "ApproachLog", "GuardedApproach"]
+
+APPROACH_MODES = ("follow", "guarded")
+
+
+@dataclass(frozen=True)
+class ApproachParams:
+    approach: str = spec("follow", "force axes: 'follow' x_d with the impedance throughout (the paper), or "
+                                   "'guarded': approach, touch, then hold f_d (beyond the paper)",
+                         choices=APPROACH_MODES)
+    touch_force: float = spec(0.2, "guarded: the low-passed force along f_d above this [N] is the touch",
+                              low=0.01, high=50.0)
+    touch_cutoff_hz: float = spec(3.0, "guarded: low-pass of the force the touch is detected on [Hz]", low=0.1,
+                                  high=500.0)
+    touch_peak: float = spec(0.6, "guarded: the touch's low-passed peak the learnt approach speed aims at [N]",
+                             low=0.02, high=100.0)
+    approach_speed: float = spec(0.002, "guarded: the learnt approach speed's ceiling [m/s]", low=1e-6, high=0.1)
+    approach_min_speed: float = spec(2e-4, "guarded: the learnt approach speed's floor [m/s]", low=1e-7, high=0.1)
+    approach_margin: float = spec(2e-4, "guarded: the approach slows this far above the learnt surface [m] (plus "
+                                        "the lag correction's uncertainty)", low=0.0, high=0.05)
+    approach_lag: float = spec(0.03, "guarded: the position loop's lag [s]: at a touch the plate is this far "
+                                     "behind the reference", low=0.0, high=1.0)
+
+    def __post_init__(self) -> None:
+        if not self.approach_min_speed <= self.approach_speed:
+            raise ValueError(f"need approach_min_speed <= approach_speed, got {self.approach_min_speed}, "
+                             f"{self.approach_speed} m/s")
+        if not self.touch_force < self.touch_peak:
+            raise ValueError(f"need touch_force < touch_peak, got {self.touch_force}, {self.touch_peak} N")
+
+
+@dataclass(frozen=True)
+class ApproachLog:
+    """What a trial taught the approach (task frame, 6-vectors, NaN where unknown): the reference a_t at the touch
+    [m], its speed toward the surface then [m/s], the low-passed peak after it [N]; the surface, margin and
+    approach speed for the next trial [m, m, m/s].
+    """
+
+    touch_reference: np.ndarray
+    touch_speed: np.ndarray
+    touch_peak: np.ndarray
+    surface: np.ndarray
+    margin: np.ndarray
+    speed: np.ndarray
+    lifted: np.ndarray
+
+
+class GuardedApproach:
+    """The approach reference of the force axes (task frame). ``guarded`` (6,) marks the axes it acts on: force
+    controlled, translational, with f_d != 0 of sign ``direction`` (6,).
+    """
+
+    def __init__(self, params: ApproachParams, guarded: np.ndarray, direction: np.ndarray) -> None:
+        self.params = params
+        self.guarded = np.asarray(guarded, dtype=bool) & (params.approach == "guarded")
+        self.direction = np.asarray(direction, dtype=float)
+        self.surface = np.full(6, np.nan)
+        self.margin = np.full(6, params.approach_margin)
+        self.speed = np.full(6, params.approach_speed)
+        self.reference: np.ndarray | None = None
+        self.touched = np.zeros(6, dtype=bool)
+        self._force = np.zeros(6)
+        self.begin_trial()
+
+    def begin_trial(self) -> None:
+        """A trial starts: its first touch per axis is the one learnt from."""
+        self._touch_reference = np.full(6, np.nan)
+        self._touch_speed = np.full(6, np.nan)
+        self._peak = np.full(6, np.nan)
+        self._lifted = np.zeros(6, dtype=bool)
+
+    @property
+    def active(self) -> bool:
+        return bool(self.guarded.any())
+
+    def reset(self) -> None:
+        """Forget the motion (not what was learnt): the next step starts from x_d."""
+        self.reference = None
+        self.touched[:] = False
+        self._force[:] = 0.0
+
+    def step(self, desired: np.ndarray, current: np.ndarray, force: np.ndarray, dt: float) -> np.ndarray:
+        """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6)."""
+        if self.reference is None:
+            self.reference = desired.copy()
+        g, u, p = self.guarded, self.direction, self.params
+        alpha = 1.0 - math.exp(-2.0 * math.pi * p.touch_cutoff_hz * dt)
+        self._force += alpha * (force - self._force)
+        previous = self.reference
+        ref = desired.copy()
+        # toward the surface (>0) the step x_d asks for, and how far the last reference is above the surface
+        toward = -u * (desired - previous)
+        height = u * (previous - self.surface)
+        allowed = np.where(np.isnan(height), np.inf, np.maximum(height - self.margin, 0.0) + self.speed * dt)
+        free = g & ~self.touched
+        limited = free & (toward > allowed)
+        ref[limited] = previous[limited] - u[limited] * allowed[limited]
+        held = g & self.touched
+        ref[held] = np.where(toward[held] > 0.0, previous[held], desired[held])   # only away from the surface
+        released = held & (u * (desired - self._touch_reference) > self.margin + np.nan_to_num(
+            np.abs(self._touch_speed)) * p.approach_lag)
+        self.touched &= ~released
+        touch = free & (u * self._force > p.touch_force)
+        if touch.any():
+            first = touch & np.isnan(self._touch_reference)
+            self._touch_reference[first] = ref[first]
+            self._touch_speed[first] = -u[first] * (ref[first] - previous[first]) / dt
+            ref[touch] = current[touch]   # stop where the plate is: the motors hold their encoder counts
+            self.touched |= touch
+        seen = g & ~np.isnan(self._touch_reference)
+        self._peak[seen] = np.fmax(self._peak[seen], u[seen] * self._force[seen])
+        # held, the low-passed force fell below half the touch's: the plate lifted off
+        self._lifted |= g & self.touched & (u * self._force < p.touch_force / 2)
+        self.reference = ref
+        return ref
+
+    def end_trial(self) -> ApproachLog:
+        """Learn from the trial's first touch per axis (none: nothing changes) and start the next trial."""
+        p, u = self.params, self.direction
+        seen = self.guarded & ~np.isnan(self._touch_reference)
+        v = np.abs(self._touch_speed)
+        self.surface[seen] = self._touch_reference[seen] + u[seen] * v[seen] * p.approach_lag
+        self.margin[seen] = p.approach_margin + v[seen] * p.approach_lag
+        ratio = np.clip(p.touch_peak / np.fmax(self._peak, p.touch_force), 0.5, 2.0)
+        self.speed[seen] = np.clip(v[seen] * ratio[seen], p.approach_min_speed, p.approach_speed)
+        log = ApproachLog(touch_reference=self._touch_reference.copy(), touch_speed=self._touch_speed.copy(),
+                          touch_peak=self._peak.copy(), surface=self.surface.copy(), margin=self.margin.copy(),
+                          speed=self.speed.copy(), lifted=self._lifted.copy())
+        self.begin_trial()
+        return log

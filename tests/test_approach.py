@@ -1,0 +1,115 @@
+"""The guarded approach (hexa_control.approach) on a synthetic surface: the touch stops the reference, the task's
+retreat releases it, the next trial slows down near the learnt surface at the learnt speed, and a lift-off after the
+touch is seen (the learning then stiffens the impedance).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexa_control.approach import ApproachParams, GuardedApproach
+from hexa_control.ilc import IlcParams, ImpedanceLearning
+from hexa_control.impedance import damping_ratio
+from hexa_msgs_py.spec import from_values
+
+DT = 0.005
+Z = np.array([False, False, True, False, False, False])
+UP = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+SURFACE = -0.003     # [m] the synthetic surface along z
+STIFFNESS = 2000.0   # [N/m]
+
+
+def trial(approach: GuardedApproach, path: np.ndarray, lag: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """Run x_d's z ``path`` [m]; the plate follows the reference ``lag`` ticks late and is pushed up by a spring
+    below SURFACE. Returns the references' z and the forces.
+    """
+    approach.begin_trial()
+    refs, forces, plate = [], [], [0.0] * lag
+    for z in path:
+        force = STIFFNESS * max(0.0, SURFACE - plate[-lag])
+        ref = approach.step(z * UP, plate[-1] * UP, force * UP, DT)
+        plate.append(ref[2])
+        refs.append(ref[2])
+        forces.append(force)
+    return np.array(refs), np.array(forces)
+
+
+def down_and_back(depth: float = 0.008, seconds: float = 2.0) -> np.ndarray:
+    n = int(seconds / DT)
+    return np.concatenate([np.linspace(0.0, -depth, n), np.full(n, -depth), np.linspace(-depth, 0.0, n)])
+
+
+def test_follow_mode_is_the_paper_x_d_untouched():
+    approach = GuardedApproach(ApproachParams(), Z, UP)
+    assert not approach.active
+    path = down_and_back()
+    refs, _ = trial(approach, path)
+    np.testing.assert_array_equal(refs, path)
+
+
+def test_the_touch_stops_the_reference_and_the_retreat_releases_it():
+    approach = GuardedApproach(ApproachParams(approach="guarded"), Z, UP)
+    path = down_and_back()
+    refs, forces = trial(approach, path)
+    touched = np.argmax(forces > 0.0)
+    # x_d goes 5 mm below the surface; the reference stops within a millimetre of it and stays while x_d dwells
+    assert refs.min() > SURFACE - 1e-3
+    dwell = slice(len(path) // 3, 2 * len(path) // 3)
+    assert np.ptp(refs[dwell]) == 0.0
+    # the retreat: x_d comes back up past the touch and the reference follows it home
+    assert refs[-1] == path[-1] == 0.0
+    assert touched > 0 and not approach.touched[2]
+
+
+def test_the_next_trial_slows_down_near_the_learnt_surface():
+    params = ApproachParams(approach="guarded", approach_speed=0.001, approach_margin=2e-4)
+    approach = GuardedApproach(params, Z, UP)
+    trial(approach, down_and_back())
+    log = approach.end_trial()
+    # the surface is where the reference met it, corrected by the lag at the touch's speed
+    assert SURFACE - 1e-3 < log.surface[2] < SURFACE + 1e-3
+    assert log.margin[2] == pytest.approx(params.approach_margin + abs(log.touch_speed[2]) * params.approach_lag)
+    assert params.approach_min_speed <= log.speed[2] <= params.approach_speed
+    refs, forces = trial(approach, down_and_back())
+    near = refs[:-1] < log.surface[2] + log.margin[2]        # the steps that start near the surface
+    assert near.any()
+    assert (-np.diff(refs)[near]).max() <= log.speed[2] * DT * (1 + 1e-9)   # go at the learnt speed
+    assert forces.max() > 0.0                               # and it still touches
+
+
+def test_a_noisy_force_below_the_threshold_is_no_touch():
+    approach = GuardedApproach(ApproachParams(approach="guarded", touch_force=0.2), Z, UP)
+    rng = np.random.default_rng(1)
+    approach.begin_trial()
+    for z in np.linspace(0.0, -0.002, 400):
+        approach.step(z * UP, z * UP, rng.normal(0.0, 0.15) * UP, DT)   # the HEX-E's F_z noise, nothing touched
+    assert not approach.touched.any()
+    assert np.isnan(approach.end_trial().touch_reference[2])
+
+
+@pytest.mark.parametrize("values", [dict(approach="push"), dict(touch_force=0.7, touch_peak=0.6),
+                                    dict(approach_speed=1e-4, approach_min_speed=2e-4), dict(approach_lag=-1.0)])
+def test_bad_approach_parameters_are_refused(values):
+    with pytest.raises(ValueError):
+        from_values(ApproachParams, values)   # as the node checks a set request
+
+
+def test_a_held_axis_whose_force_vanishes_has_lifted_off():
+    approach = GuardedApproach(ApproachParams(approach="guarded"), Z, UP)
+    approach.begin_trial()
+    for k in range(400):   # 1 N from tick 100 to 200, then nothing: the plate left the surface
+        force = 1.0 if 100 <= k < 200 else 0.0
+        approach.step(-1e-5 * k * UP, -1e-5 * k * UP, force * UP, DT)
+    log = approach.end_trial()
+    assert log.lifted[2] and not log.lifted[[0, 1, 3, 4, 5]].any()
+
+
+def test_stiffening_keeps_the_damping_ratio_within_the_bounds():
+    learning = ImpedanceLearning(IlcParams(stiffness_bounds=(0.1, 3000.0)), [1000.0] * 6, [1000.0] * 6, Z)
+    mass = np.full(6, 5.0)
+    before = damping_ratio(learning.damping, learning.stiffness, mass)
+    learning.stiffen(Z, 2.0)
+    assert learning.stiffness[2] == 2000.0 and learning.stiffness[0] == 1000.0   # the force axis only
+    assert damping_ratio(learning.damping, learning.stiffness, mass)[2] == pytest.approx(before[2])
+    learning.stiffen(Z, 2.0)
+    assert learning.stiffness[2] == 3000.0   # the bound
