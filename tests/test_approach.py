@@ -10,6 +10,8 @@ import pytest
 from hexa_control.approach import ApproachParams, GuardedApproach
 from hexa_control.ilc import IlcParams, ImpedanceLearning
 from hexa_control.impedance import damping_ratio
+from hexa_control.supervisor_runtime import SupervisorRuntime
+from hexa_kinematics import HexaKinematics
 from hexa_msgs_py.spec import from_values
 
 DT = 0.005
@@ -113,3 +115,22 @@ def test_stiffening_keeps_the_damping_ratio_within_the_bounds():
     assert damping_ratio(learning.damping, learning.stiffness, mass)[2] == pytest.approx(before[2])
     learning.stiffen(Z, 2.0)
     assert learning.stiffness[2] == 3000.0   # the bound
+
+
+def test_the_supervisor_reports_what_the_guarded_approach_learnt():
+    kin = HexaKinematics()
+    home = kin.geometry.home_pose
+    runtime = SupervisorRuntime.from_values({"approach": "guarded", "selection": [0, 0, 1, 0, 0, 0],
+                                             "force_desired": [0, 0, 0.3, 0, 0, 0]}, kin)
+    runtime.start_trial(0.0)
+    for k in range(600):   # x_d 6 mm down in 3 s; the plate where the reference was; a spring 3 mm below home
+        t = k * DT
+        pose = home + [0.0, 0.0, -0.002 * t, 0.0, 0.0, 0.0]
+        x_c = runtime.last_reference if runtime.last_reference is not None else pose
+        runtime.set_desired(pose)
+        runtime.set_current(x_c, t)
+        runtime.set_wrench(np.array([0.0, 0.0, STIFFNESS * max(0.0, home[2] + SURFACE - x_c[2]), 0, 0, 0]), t)
+        assert runtime.step(t, t) is not None
+    result = runtime.stop_trial(3.0)
+    assert result.values["surface"] == pytest.approx(home[2] + SURFACE, abs=1e-3)
+    assert 0.0 < result.values["approach_speed"] and not result.values["lifted"]

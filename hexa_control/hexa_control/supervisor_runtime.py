@@ -23,14 +23,14 @@ from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.spec import from_values, spec
 
-from .approach import ApproachParams
+from .approach import ApproachLog, ApproachParams
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams, IterationLog
 from .impedance import ImpedanceParams, impedance_defaults
 from .safety import SafetyParams
 
 __all__ = ["OK", "WARN", "ERROR", "DEFAULT_DT", "SupervisorNodeParams", "TrialResult", "SupervisorRuntime",
-           "impedance_overrides", "iteration_values"]
+           "approach_values", "impedance_overrides", "iteration_values"]
 
 OK, WARN, ERROR = 0, 1, 2
 DEFAULT_DT = 0.005   # [s] dt of the first step after a (re)start: the sim graph's control period
@@ -62,6 +62,16 @@ def iteration_values(log: IterationLog) -> dict:
             "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
             "peak_force": log.peak_force[2], "final_force": log.final_force[2],
             "position_error": log.position_error[2], "contact_samples": log.contact, "notes": "; ".join(log.notes)}
+
+
+def approach_values(log: ApproachLog) -> dict:
+    """What the node reports of a guarded approach's trial (z): the reference at the touch [m] and the speed then
+    [m/s], the low-passed peak [N], and what the next trial approaches with: the surface [m] and the speed [m/s].
+    NaN where z saw no touch.
+    """
+    return {"touch_reference": log.touch_reference[2], "touch_speed": log.touch_speed[2],
+            "touch_peak": log.touch_peak[2], "surface": log.surface[2], "approach_speed": log.speed[2],
+            "lifted": bool(log.lifted[2])}
 
 
 @dataclass(frozen=True)
@@ -209,5 +219,7 @@ class SupervisorRuntime:
         if log is None:
             return TrialResult(True, "trial ended; learning is off: nothing learnt", start=start, end=now)
         values = iteration_values(log)
+        if self.core.approach.active and self.core.approach_log is not None:
+            values |= approach_values(self.core.approach_log)
         message = ", ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in values.items())
         return TrialResult(True, message, values, log, start, now)

@@ -149,10 +149,13 @@ class IlcRun:
     wall_time: float
 
 
-def z_impedance(kinematics: HexaKinematics, damping: float, stiffness: float, **values) -> ImpedanceParams:
-    """The impedance of the touch: z force-controlled with B_d, K_d [SI]; the other axes' defaults."""
+def z_impedance(kinematics: HexaKinematics, damping: float, stiffness: float, force: float = 0.0) -> ImpedanceParams:
+    """The impedance of the touch: z force-controlled with B_d, K_d [SI] toward f_d = ``force`` [N] up on the plate;
+    the other axes' defaults.
+    """
     return impedance_defaults(kinematics, damping=(1000.0, 1000.0, damping, 1.0, 1.0, 1.0),
-                              stiffness=(1000.0, 1000.0, stiffness, 1.0, 1.0, 1.0), selection=Z_FORCE, **values)
+                              stiffness=(1000.0, 1000.0, stiffness, 1.0, 1.0, 1.0), selection=Z_FORCE,
+                              force_desired=(0.0, 0.0, force, 0.0, 0.0, 0.0))
 
 
 def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, setup: ContactSetup | None = None,
@@ -164,7 +167,7 @@ def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, 
     """
     setup = setup or ContactSetup()
     kin = kinematics or HexaKinematics()
-    imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial, force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
+    imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial, force_desired)
     start = time.perf_counter()
     loop = ClosedLoop.of(contact_parameters(setup, imp, ilc or IlcParams(), iterations))
     while len(loop.trials) < iterations:
@@ -205,7 +208,7 @@ def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setu
     setup = setup or ContactSetup(trial=SLOPE_TRIAL, environment=SLOPE)
     setup = replace(setup, supervisor=replace(setup.supervisor, learning=False))
     kin = kinematics or HexaKinematics()
-    imp = z_impedance(kin, damping, stiffness, force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
+    imp = z_impedance(kin, damping, stiffness, force_desired)
     trial = setup.trial
     loop = ClosedLoop.of(contact_parameters(setup, imp, IlcParams(), 1))
     loop.run(trial.start(0) + trial.duration)

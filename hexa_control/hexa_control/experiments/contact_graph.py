@@ -38,8 +38,7 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
     when a trial takes longer than ``timeout`` [s].
     """
     setup = setup or ContactSetup()
-    imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial,
-                      force_desired=(0.0, 0.0, force_desired, 0.0, 0.0, 0.0))
+    imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial, force_desired)
     params = contact_parameters(setup, imp, ilc or IlcParams(), trials)
     probe = Probe({ITERATION_TOPIC: DiagnosticArray})
     logs = lambda: [{v.key: v.value for v in d.status[0].values} for _, d in probe.take(ITERATION_TOPIC)]  # noqa
