@@ -134,3 +134,13 @@ def test_the_supervisor_reports_what_the_guarded_approach_learnt():
     result = runtime.stop_trial(3.0)
     assert result.values["surface"] == pytest.approx(home[2] + SURFACE, abs=1e-3)
     assert 0.0 < result.values["approach_speed"] and not result.values["lifted"]
+
+
+def test_a_touch_held_into_the_next_trial_is_released_by_its_retreat():
+    approach = GuardedApproach(ApproachParams(approach="guarded"), Z, UP)
+    n = int(2.0 / DT)
+    trial(approach, np.linspace(0.0, -0.008, n))   # down onto the surface; the trial ends pressing
+    assert approach.touched[2]
+    approach.end_trial()
+    refs, _ = trial(approach, np.linspace(-0.008, 0.0, n))   # the next trial starts in contact, then retreats
+    assert not approach.touched[2] and refs[-1] == 0.0

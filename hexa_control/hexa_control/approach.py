@@ -7,23 +7,24 @@ In ``guarded`` mode each translational force axis of the task frame with f_d != 
 
 1. approach: the axis's reference a follows x_d (position control), but no closer to the learnt surface s than
    ``margin`` at full speed; from there on it moves toward the surface at the learnt approach speed v;
-2. the touch: the force along f_d, low-passed at ``touch_cutoff_hz``, exceeds ``touch_force``: a stops there
-   (it still follows x_d away from the surface, when the task retreats), and the impedance starts, from x_i = 0,
-   to hold f_d (:class:`~.hybrid.HybridSupervisor`);
+2. the touch: the force along f_d, low-passed at ``touch_cutoff_hz``, exceeds ``touch_force``: a stops where the
+   encoders say the plate is (x_c: the motors hold their counts; it still follows x_d away from the surface, when
+   the task retreats), and the impedance starts, from x_i = 0, to hold f_d (:class:`~.hybrid.HybridSupervisor`);
 3. x_d retreats more than ``margin`` + the touch's lag correction above where the touch was: the axis is free
    again (approach).
 
-The surface is unknown: it is learnt from the touches (the obstacle's only trace the controller sees is the F/T
-reading and the encoders). After a trial with a touch at reference a_t, moving at v_t toward the surface:
+u = sign(f_d) is the direction the surface pushes the plate. The surface is unknown: it is learnt from the
+touches (the obstacle's only trace the controller sees is the F/T reading and the encoders). After a trial with a
+touch at reference a_t, moving at v_t toward the surface:
 
     s^{k+1} = a_t + u v_t lag            (the reference leads the plate by the position loop's lag)
     margin^{k+1} = margin + v_t lag      (the lag correction is trusted to 100 %)
     v^{k+1} = min(speed, max(min_speed, v_t clip(f_peak / max(peak^k, f_touch), 1/2, 2)))
 
-with peak^k the low-passed force's peak after the touch (a touch's peak grows with the speed it is met at).
-
-where u = sign(f_d) is the direction the surface pushes the plate. Without a learnt surface (the first trial) the
-axis approaches as x_d does. Units: m, m/s, N, s; the task frame of the impedance.
+with peak^k the low-passed force's peak after the touch (a touch's peak grows with the speed it is met at). The
+trial also reports whether the plate lifted off while held (the low-passed force below half ``touch_force``): the
+supervisor then stiffens the impedance. Without a learnt surface (the first trial) the axis approaches as x_d
+does. Units: m, m/s, N, s; the task frame of the impedance.
 """
 from __future__ import annotations
 
@@ -95,6 +96,7 @@ class GuardedApproach:
         self.speed = np.full(6, params.approach_speed)
         self.reference: np.ndarray | None = None
         self.touched = np.zeros(6, dtype=bool)
+        self._held = np.full(6, np.nan)   # the reference at the touch that holds the axis, and the lag correction
         self._force = np.zeros(6)
         self.begin_trial()
 
@@ -133,14 +135,14 @@ class GuardedApproach:
         ref[limited] = previous[limited] - u[limited] * allowed[limited]
         held = g & self.touched
         ref[held] = np.where(toward[held] > 0.0, previous[held], desired[held])   # only away from the surface
-        released = held & (u * (desired - self._touch_reference) > self.margin + np.nan_to_num(
-            np.abs(self._touch_speed)) * p.approach_lag)
-        self.touched &= ~released
+        self.touched &= ~(held & (u * (desired - self._held) > self.margin))   # released by the retreat
         touch = free & (u * self._force > p.touch_force)
         if touch.any():
+            closing = -u * (ref - previous) / dt   # the speed toward the surface at the touch [m/s]
             first = touch & np.isnan(self._touch_reference)
             self._touch_reference[first] = ref[first]
-            self._touch_speed[first] = -u[first] * (ref[first] - previous[first]) / dt
+            self._touch_speed[first] = closing[first]
+            self._held[touch] = ref[touch] + u[touch] * np.abs(closing[touch]) * p.approach_lag
             ref[touch] = current[touch]   # stop where the plate is: the motors hold their encoder counts
             self.touched |= touch
         seen = g & ~np.isnan(self._touch_reference)

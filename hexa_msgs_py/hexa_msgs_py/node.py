@@ -1,6 +1,9 @@
 """What every Hexa node shares: the ``main()`` runner and diagnostics messages."""
 from __future__ import annotations
 
+import os
+import sys
+import threading
 from collections.abc import Callable
 
 import rclpy
@@ -14,10 +17,15 @@ from . import stop
 from .lockstep import ClockParams
 from .params import declare
 
-__all__ = ["declare_clock", "run", "spin_until_signal", "make_executor", "diagnostic_array", "now_seconds", "OK",
-           "WARN", "ERROR"]
+__all__ = ["TEARDOWN_LIMIT", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
+           "diagnostic_array", "now_seconds", "OK", "WARN", "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+# [s] a stopped node's rclpy/DDS teardown may take this long; then the process exits without waiting for it. A
+# full `make test` once saw two PID processes stuck there for over 5 s after a SIGINT (their control had already
+# stopped); rclpy has a history of such teardown hangs (ros2/rclpy#944, ros2/launch#124). hexa launch gives a node
+# 5 s after SIGINT before SIGTERM.
+TEARDOWN_LIMIT = 3.0
 
 
 def make_executor(context=None):
@@ -45,10 +53,30 @@ def spin_until_signal(nodes: list[Node]) -> None:
         pass
     finally:
         stop.restore()
-        executor.shutdown()
-        for node in nodes:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        teardown(executor, nodes)
+
+
+def teardown(executor, nodes: list[Node], limit: float = TEARDOWN_LIMIT) -> None:
+    """Shut ``executor`` down, destroy ``nodes`` and shut rclpy down; if that takes longer than ``limit`` [s], say
+    which step is stuck on stderr and end the process (exit 0: the node had stopped as asked, only the library's
+    teardown did not finish).
+    """
+    done, step = threading.Event(), ["the executor's shutdown"]
+
+    def watchdog() -> None:
+        if not done.wait(limit):
+            sys.stderr.write(f"teardown stuck in {step[0]} for {limit} s (rclpy/DDS): exiting without it\n")
+            sys.stderr.flush()
+            os._exit(0)
+
+    threading.Thread(target=watchdog, daemon=True).start()
+    executor.shutdown()
+    step[0] = "destroying the nodes"
+    for node in nodes:
+        node.destroy_node()
+    step[0] = "rclpy's shutdown"
+    rclpy.try_shutdown()
+    done.set()
 
 
 def run(factory: Callable[..., Node], args: list[str] | None = None) -> None:
