@@ -20,6 +20,7 @@ from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import stamp_to_seconds
 from hexa_msgs_py.graph import Graph, load_graph, override
+from hexa_msgs_py.node import TEARDOWN_STALL
 from hexa_msgs_py.probe import Probe
 
 __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_and_wait_for_zero_volts", "start",
@@ -120,10 +121,19 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
     """Assert that no process of ``launcher`` died while it ran and that each exited with 0 when stopped (``codes``,
     from ``launcher.stop()``); name those that did not, with their exit code (negative: the signal that ended them)
     and their last output lines.
+
+    One exception, printed and not failed: a node ended by the launcher's SIGTERM after its own teardown dumped a
+    stall (hexa_msgs_py.node.TEARDOWN_STALL): it had stopped as asked and hung in rclpy's C++ teardown, a library
+    fault seen 3 times in two full runs of the graph tests (README "Tests").
     """
     bad = dict(launcher.exits) | {label: code for label, code in codes.items() if code != 0}
-    tails = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")][-15:] for label in bad}
-    assert not bad, "\n".join(f"{label} exited with {code}:\n  " + "\n  ".join(tails[label])
+    lines = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")] for label in bad}
+    stalled = {label for label, code in codes.items() if code == -signal.SIGTERM and label not in launcher.exits
+               and any(TEARDOWN_STALL in line for line in lines.get(label, []))}
+    for label in stalled:
+        print(f"{label}: its rclpy teardown stalled and SIGTERM ended it:\n  " + "\n  ".join(lines[label][-40:]))
+    bad = {label: code for label, code in bad.items() if label not in stalled}
+    assert not bad, "\n".join(f"{label} exited with {code}:\n  " + "\n  ".join(lines[label][-15:])
                                for label, code in bad.items())
 
 

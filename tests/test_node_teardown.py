@@ -1,30 +1,28 @@
-"""A node process's teardown is bounded (hexa_msgs_py.node.teardown): a stuck rclpy/DDS teardown does not keep a
-stopped node alive past hexa launch's SIGINT grace, and the step that hung is named.
+"""A node process's teardown that stalls is made visible (hexa_msgs_py.node.teardown): past TEARDOWN_LIMIT every
+thread's stack is dumped on stderr, naming the call that hangs, and the process still ends once it returns.
 """
 from __future__ import annotations
 
 import subprocess
 import sys
-import time
+
+from hexa_msgs_py.node import TEARDOWN_STALL
 
 SCRIPT = """
 import time
 from hexa_msgs_py.node import teardown
 
-class StuckExecutor:
+class SlowExecutor:
     def shutdown(self):
-        time.sleep(30.0)   # a teardown that never returns in time
+        time.sleep(1.5)   # a teardown step that takes longer than the limit
 
-teardown(StuckExecutor(), [], limit=0.5)
-print("not reached")
+teardown(SlowExecutor(), [], limit=0.3)
+print("returned")
 """
 
 
-def test_a_stuck_teardown_ends_the_process_and_says_where():
-    t0 = time.monotonic()
-    done = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, timeout=20)
-    elapsed = time.monotonic() - t0
+def test_a_stalled_teardown_dumps_where_it_hangs():
+    done = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, timeout=30)
     assert done.returncode == 0, done.stderr
-    assert "teardown stuck in the executor's shutdown for 0.5 s" in done.stderr
-    assert "not reached" not in done.stdout
-    assert elapsed < 10.0   # the 30 s shutdown was cut short (interpreter start-up included)
+    assert TEARDOWN_STALL in done.stderr and "in shutdown" in done.stderr, done.stderr
+    assert "returned" in done.stdout

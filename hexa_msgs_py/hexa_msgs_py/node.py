@@ -1,9 +1,8 @@
 """What every Hexa node shares: the ``main()`` runner and diagnostics messages."""
 from __future__ import annotations
 
-import os
+import faulthandler
 import sys
-import threading
 from collections.abc import Callable
 
 import rclpy
@@ -17,15 +16,17 @@ from . import stop
 from .lockstep import ClockParams
 from .params import declare
 
-__all__ = ["TEARDOWN_LIMIT", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
+__all__ = ["TEARDOWN_LIMIT", "TEARDOWN_STALL", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
            "diagnostic_array", "now_seconds", "OK", "WARN", "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-# [s] a stopped node's rclpy/DDS teardown may take this long; then the process exits without waiting for it. A
-# full `make test` once saw two PID processes stuck there for over 5 s after a SIGINT (their control had already
-# stopped); rclpy has a history of such teardown hangs (ros2/rclpy#944, ros2/launch#124). hexa launch gives a node
-# 5 s after SIGINT before SIGTERM.
+# [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr
+# (faulthandler: from a C thread, so also while a C++ call holds the GIL). Two full `make test` runs saw three PID
+# processes stuck there past hexa launch's 5 s SIGINT grace (then ended by its SIGTERM) while a Python watchdog
+# thread could not run: a hang in rclpy's C++ with the GIL held (cf. ros2/rclpy#944, ros2/launch#124). The dump
+# names where; tests/graph_tools.assert_clean_exit reports such a stop apart from a crash.
 TEARDOWN_LIMIT = 3.0
+TEARDOWN_STALL = "Timeout ("   # how faulthandler's dump begins
 
 
 def make_executor(context=None):
@@ -57,26 +58,17 @@ def spin_until_signal(nodes: list[Node]) -> None:
 
 
 def teardown(executor, nodes: list[Node], limit: float = TEARDOWN_LIMIT) -> None:
-    """Shut ``executor`` down, destroy ``nodes`` and shut rclpy down; if that takes longer than ``limit`` [s], say
-    which step is stuck on stderr and end the process (exit 0: the node had stopped as asked, only the library's
-    teardown did not finish).
+    """Shut ``executor`` down, destroy ``nodes`` and shut rclpy down; if that takes longer than ``limit`` [s], every
+    thread's stack goes to stderr (the process goes on waiting).
     """
-    done, step = threading.Event(), ["the executor's shutdown"]
-
-    def watchdog() -> None:
-        if not done.wait(limit):
-            sys.stderr.write(f"teardown stuck in {step[0]} for {limit} s (rclpy/DDS): exiting without it\n")
-            sys.stderr.flush()
-            os._exit(0)
-
-    threading.Thread(target=watchdog, daemon=True).start()
-    executor.shutdown()
-    step[0] = "destroying the nodes"
-    for node in nodes:
-        node.destroy_node()
-    step[0] = "rclpy's shutdown"
-    rclpy.try_shutdown()
-    done.set()
+    faulthandler.dump_traceback_later(limit, exit=False, file=sys.stderr)
+    try:
+        executor.shutdown()
+        for node in nodes:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    finally:
+        faulthandler.cancel_dump_traceback_later()
 
 
 def run(factory: Callable[..., Node], args: list[str] | None = None) -> None:
