@@ -4,6 +4,8 @@ touch is seen (the learning then stiffens the impedance).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -144,3 +146,13 @@ def test_a_touch_held_into_the_next_trial_is_released_by_its_retreat():
     approach.end_trial()
     refs, _ = trial(approach, np.linspace(-0.008, 0.0, n))   # the next trial starts in contact, then retreats
     assert not approach.touched[2] and refs[-1] == 0.0
+
+
+def test_a_live_f_d_guards_the_axes_it_names():
+    kin = HexaKinematics()
+    runtime = SupervisorRuntime.from_values({"approach": "guarded", "selection": [0, 0, 1, 0, 0, 0]}, kin)
+    core = runtime.core
+    assert not core.approach.active   # f_d = 0: the paper's impedance, nothing to guard
+    core.retune_impedance(replace(core.admittance.params, force_desired=(0.0, 0.0, 0.3, 0.0, 0.0, 0.0)))
+    assert core.approach.active and core.approach.guarded.tolist() == Z.tolist()
+    assert core.approach.direction[2] == 1.0

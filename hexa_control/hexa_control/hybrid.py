@@ -90,6 +90,17 @@ class HybridSupervisor:
         self.set_approach_params(self.approach.params)
         return projected
 
+    def retune_impedance(self, impedance: ImpedanceParams) -> np.ndarray:
+        """New impedance parameters with the same B_d, K_d and selection (the learnt ones are kept); a new f_d also
+        re-guards the approach (what it learnt is forgotten). Returns the axes whose K_d was projected.
+        """
+        old_force = self.admittance.params.force_desired
+        projected = self.admittance.set_params(impedance)
+        self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
+        if impedance.force_desired != old_force:
+            self.set_approach_params(self.approach.params)
+        return projected
+
     def set_learning_params(self, ilc: IlcParams) -> None:
         """New learning gains and options; B_d, K_d and the iteration count are kept."""
         damping, stiffness, iteration = self.learning.damping, self.learning.stiffness, self.learning.iteration

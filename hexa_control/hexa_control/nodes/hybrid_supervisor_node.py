@@ -110,8 +110,7 @@ class HybridSupervisorNode(Node):
         if imp.damping != old.damping or imp.stiffness != old.stiffness or imp.selection != old.selection:
             projected = self.core.set_impedance_params(imp)   # new B_d, K_d: the learning starts from them
         else:
-            projected = self.core.admittance.set_params(imp)
-            self.core.admittance.set_impedance(self.core.learning.damping, self.core.learning.stiffness)
+            projected = self.core.retune_impedance(imp)
         if projected.any():
             zeta = self.core.admittance.zeta
             self._projected = (f"K_d projected to {self.core.admittance.stiffness[projected].round(3).tolist()} on "
