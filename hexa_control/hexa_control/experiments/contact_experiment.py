@@ -128,16 +128,22 @@ class TrialRun:
     damping: np.ndarray
     stiffness: np.ndarray
 
+    @classmethod
+    def of(cls, wrench: np.ndarray, current: np.ndarray, **fields) -> "TrialRun":
+        """A trial from the F/T readings (N, 6) in the sensor frame, rotated into {O} with x_c as the supervisor
+        does, and the other ``fields``.
+        """
+        rot = Rotation.from_euler("ZYX", current[:, 3:]).as_matrix()
+        return cls(current=current, force=np.einsum("nij,nj->ni", rot, wrench[:, :3]),
+                   torque=np.einsum("nij,nj->ni", rot, wrench[:, 3:]), **fields)
+
 
 def trial_run(loop: ClosedLoop, start: float, end: float) -> TrialRun:
     """The ticks of ``loop`` stamped in [start, end) [s] as a trial."""
     tr = loop.trace.arrays(start, end)
-    rot = Rotation.from_euler("ZYX", tr["current"][:, 3:]).as_matrix()  # the F/T wrench in {O}, as the supervisor
-    return TrialRun(time=tr["time"] - start, desired=tr["desired"], current=tr["current"],
-                    reference=tr["reference"], true_pose=tr["true_pose"],
-                    force=np.einsum("nij,nj->ni", rot, tr["wrench"][:, :3]),
-                    torque=np.einsum("nij,nj->ni", rot, tr["wrench"][:, 3:]), true_force=tr["true_force"],
-                    damping=tr["damping"][:, 2], stiffness=tr["stiffness"][:, 2])
+    return TrialRun.of(tr["wrench"], tr["current"], time=tr["time"] - start, desired=tr["desired"],
+                       reference=tr["reference"], true_pose=tr["true_pose"], true_force=tr["true_force"],
+                       damping=tr["damping"][:, 2], stiffness=tr["stiffness"][:, 2])
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from hexa_msgs_py import names
 
@@ -24,7 +23,7 @@ TOPICS = (names.FT_WRENCH, names.PLATE_POSE, names.POSE_DESIRED, names.POSE_REFE
 
 def bag_trial(series: dict, start: float, end: float, damping: float, stiffness: float) -> TrialRun:
     """The trial stamped [start, end) [s] from a bag's ``series`` (bag_report.BagRun.series): the ticks every topic
-    of TOPICS has a message for; the F/T force and torque rotated into {O} with x_c, as the supervisor does.
+    of TOPICS has a message for.
     """
     stamps = None
     for topic in TOPICS:
@@ -37,14 +36,11 @@ def bag_trial(series: dict, start: float, end: float, damping: float, stiffness:
         index = {s: i for i, s in enumerate(np.round(t * 1e9).astype(np.int64))}
         return values[[index[s] for s in stamps]]
 
-    wrench, current = at(names.FT_WRENCH), at(names.PLATE_POSE)
-    rot = Rotation.from_euler("ZYX", current[:, 3:]).as_matrix()
     n = len(stamps)
-    return TrialRun(time=stamps * 1e-9 - start, desired=at(names.POSE_DESIRED), current=current,
-                    reference=at(names.POSE_REFERENCE), true_pose=np.full((n, 6), np.nan),
-                    force=np.einsum("nij,nj->ni", rot, wrench[:, :3]),
-                    torque=np.einsum("nij,nj->ni", rot, wrench[:, 3:]), true_force=at(names.TRUE_CONTACT_FORCE),
-                    damping=np.full(n, damping), stiffness=np.full(n, stiffness))
+    return TrialRun.of(at(names.FT_WRENCH), at(names.PLATE_POSE), time=stamps * 1e-9 - start,
+                       desired=at(names.POSE_DESIRED), reference=at(names.POSE_REFERENCE),
+                       true_pose=np.full((n, 6), np.nan), true_force=at(names.TRUE_CONTACT_FORCE),
+                       damping=np.full(n, damping), stiffness=np.full(n, stiffness))
 
 
 def run_touch_graph(task: TouchTask, bag: Path, echo=print, node_log=lambda line: None) -> list[TouchRecord]:
