@@ -5,9 +5,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
-import sys
-import threading
 import time
 from pathlib import Path
 
@@ -16,6 +13,7 @@ import numpy as np
 from hexa_control.experiments.report import joint_series as joints
 from hexa_control.experiments.report import pose_series as poses
 from hexa_control.experiments.report import resample
+from hexa_hw_bridge.emulator_process import EmulatorProcess
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import stamp_to_seconds
@@ -41,39 +39,6 @@ def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), **paramete
     """The shipped hw graph on the emulator's tty ``link``, with ``parameters`` on top, without ``drop``."""
     directory.mkdir(parents=True, exist_ok=True)
     return override(load_graph("hw", {"port": str(link)}), directory, parameters, drop)
-
-
-class EmulatorProcess:
-    """hexa_board_emulator on ``link``; its stdout lines, as (monotonic receive time, text). ``realtime``: at
-    SCHED_FIFO, for the tests that time the board itself (its loop ran 21 ms late once on this loaded VM, and its
-    watchdog with it); not for the closed loop, where its 2000 wake-ups a second at that priority preempted the
-    graph's processes (helix RMS 1.2-5.7 mm against 0.7-1.0 mm without, measured here).
-    """
-
-    def __init__(self, link: Path, *args: str, realtime: bool = False) -> None:
-        self.link = link
-        self.proc = subprocess.Popen([sys.executable, "-m", "hexa_hw_bridge.emulator", "--link", str(link),
-                                      *(["--realtime"] if realtime else []), *args],
-                                     stdout=subprocess.PIPE, text=True)
-        self.lines: list[tuple[float, str]] = []
-        threading.Thread(target=self._read, daemon=True).start()
-        if wait_until(link.exists, 20.0) is None:
-            self.stop()
-            raise AssertionError("the emulator did not publish its tty")
-
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            self.lines.append((time.monotonic(), line.strip()))
-
-    def signal(self, sig: int) -> float:
-        t = time.monotonic()
-        os.kill(self.proc.pid, sig)
-        return t
-
-    def stop(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            self.proc.wait(timeout=10)
 
 
 def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:

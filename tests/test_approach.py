@@ -129,7 +129,7 @@ def test_the_supervisor_reports_what_the_guarded_approach_learnt():
         t = k * DT
         pose = home + [0.0, 0.0, -0.002 * t, 0.0, 0.0, 0.0]
         x_c = runtime.last_reference if runtime.last_reference is not None else pose
-        runtime.set_desired(pose)
+        runtime.set_desired(pose, t)
         runtime.set_current(x_c, t)
         runtime.set_wrench(np.array([0.0, 0.0, STIFFNESS * max(0.0, home[2] + SURFACE - x_c[2]), 0, 0, 0]), t)
         assert runtime.step(t, t) is not None

@@ -6,8 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hexa_description import load_motors
 from hexa_hw_bridge import protocol as p
 from hexa_hw_bridge.board import Board, BoardConfig
+from hexa_sim.motor_model import MotorBank
 
 HOME = np.full(6, 0.56)
 
@@ -15,9 +17,10 @@ HOME = np.full(6, 0.56)
 class Host:
     """Frames to the board and what came back, on a simulated clock."""
 
-    def __init__(self, config: BoardConfig | None = None) -> None:
+    def __init__(self, config: BoardConfig | None = None, plant=None) -> None:
         self.now = 0.0
-        self.board = Board(config or BoardConfig(), HOME, self.now)
+        config = config or BoardConfig()
+        self.board = Board(config, plant or MotorBank(load_motors(), config.physics_dt, HOME), self.now)
         self.decoder = p.Decoder()
         self.seq = 0
         self.received: list = []
@@ -131,3 +134,37 @@ def test_encoders_are_latched_on_the_control_grid_whatever_the_calls():
     by_time = {m.time_us: m.counts for m in feedback[regular]}
     assert all(by_time[m.time_us] == m.counts for m in feedback[irregular])
     assert feedback[irregular][-1].counts != feedback[irregular][0].counts   # the motors moved
+
+
+def test_the_robot_in_the_loop_reports_its_ft_sensor_and_tares_it():
+    """The board on the PyBullet robot (hardware in the loop): every second Feedback at 200 Hz is a FeedbackFt (100 Hz)
+    carrying the sensor's reading within a count of what the plant read; at rest, untared, F_z is the tool's weight
+    on the sensor. FtTare answers the offset it removed, after which the readings are the noise about zero. A board
+    on the motor models alone sends no F/T and leaves FtTare unanswered.
+    """
+    from hexa_hw_bridge.emulator import plant_params
+
+    config = BoardConfig(watchdog=5.0)
+    plant = plant_params(config, {"backend": "pybullet"}).make_plant(load_motors())
+    host = Host(config, plant)
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+    host.run(0.5)
+    feedback = [m for m in host.received if isinstance(m, p.Feedback)]
+    with_ft = [m for m in feedback if isinstance(m, p.FeedbackFt)]
+    assert len(feedback) == pytest.approx(100, abs=2) and len(with_ft) == pytest.approx(len(feedback) / 2, abs=1)
+    assert {b.time_us - a.time_us for a, b in zip(with_ft[:-1], with_ft[1:], strict=True)} == {10_000}
+    untared = np.array([m.wrench_si() for m in with_ft[-20:]])
+    assert np.allclose(with_ft[-1].wrench_si(), plant.ft_reading(), atol=p.FT_FORCE_LSB)
+    tool_weight = -plant.geometry.inertia.tool.mass * 9.81   # the tool hangs from the sensor: -0.49 N
+    assert abs(untared[:, 2].mean() - tool_weight) < 0.1   # 20 readings of 0.15 N noise: 0.034 N of sigma
+    host.send(p.FtTare())
+    ack = host.last(p.FtTareAck)
+    assert abs(ack.offset[2] - untared[:, 2].mean()) < 0.1
+    host.run(0.5)
+    tared = np.array([m.wrench_si() for m in host.received[-60:] if isinstance(m, p.FeedbackFt)])
+    assert abs(tared[:, 2].mean()) < 0.1 and np.abs(tared[:, :2].mean(axis=0)).max() < 0.05
+
+    motors_only = Host(config)
+    motors_only.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.FtTare())
+    motors_only.run(0.1)
+    assert not [m for m in motors_only.received if isinstance(m, (p.FeedbackFt, p.FtTareAck))]

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, WrenchStamped
 from graph_tools import (
     EmulatorProcess,
     assert_clean_exit,
@@ -30,6 +30,7 @@ from sensor_msgs.msg import JointState
 
 from hexa_hw_bridge import protocol as p
 from hexa_msgs_py import names
+from hexa_msgs_py.convert import stamp_to_seconds
 from hexa_msgs_py.graph import load_graph
 from hexa_msgs_py.probe import Probe, call_trigger
 
@@ -217,3 +218,40 @@ def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emula
     assert "0xdeadbeef" in message and f"{p.SCHEMA_HASH:#010x}" in message, message
     assert refusals, launcher.lines[-10:]
     assert probe.take(names.JOINT_STATES) == []
+
+
+def test_the_ft_sensor_through_the_link(tmp_path, emulators):
+    """Hardware in the loop (``hexa_board_emulator --plant pybullet``): the hw graph publishes /ft_sensor/wrench from
+    the board's FeedbackFt frames at 100 Hz on the board's latches (frame ft_sensor), at 115200 baud beside the 200 Hz
+    Feedback; the supervisor's tare (its ft_service in hw_params.yaml) reaches the sensor through the bridge, and
+    the reading's F_z goes from the tool's weight (-0.49 N) to zero.
+    """
+    emulator = emulators(tmp_path / "tty", "--plant", "pybullet")
+    probe = Probe({names.FT_WRENCH: WrenchStamped, names.DIAGNOSTICS: DiagnosticArray})
+    launcher = start(hw_graph(tmp_path / "hw", emulator.link))
+    try:
+        assert probe.wait_for(names.FT_WRENCH, 50, timeout=40), "\n".join(launcher.lines[-30:])
+        probe.clear()
+        time.sleep(3.0)
+        got = [m for _, m in probe.take(names.FT_WRENCH)]
+        stamps = np.array([stamp_to_seconds(m.header.stamp) for m in got])
+        untared = np.mean([m.wrench.force.z for m in got])
+        answer = call_trigger(probe, "/hexa_supervisor/zero_ft_sensor")
+        probe.clear()
+        time.sleep(1.0)
+        tared = np.mean([m.wrench.force.z for _, m in probe.take(names.FT_WRENCH)])
+        values = bridge_values(probe)
+    finally:
+        codes = launcher.stop()
+    assert_clean_exit(launcher, codes)
+    print(f"F/T through the link: {len(got)} readings in 3 s, stamps {np.diff(stamps).min() * 1e3:.2f}-"
+          f"{np.diff(stamps).max() * 1e3:.2f} ms apart; F_z {untared:.3f} N, after the tare {tared:.3f} N; "
+          f"{answer.message}; bridge: {values[-1]}")
+    assert {m.header.frame_id for m in got} == {names.FT_FRAME}
+    assert len(got) >= 0.95 * 3.0 * 100   # received over DDS: 100 Hz, a few lost to this VM's stalls at most
+    # the board's latches, 10 ms apart (a reading lost on the wire or to DDS leaves a 20 ms gap, never less)
+    assert np.all(np.abs(np.diff(stamps) / 0.010 - np.round(np.diff(stamps) / 0.010)) < 0.05)
+    assert abs(untared + 0.05 * 9.81) < 0.1, untared   # the tool (50 g) hangs from the sensor
+    assert answer.success and "forwarded to /hexa_bridge/zero_ft_sensor" in answer.message, answer.message
+    assert abs(tared) < 0.05, tared
+    assert values[-1]["message"] == "connected", values[-1]

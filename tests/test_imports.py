@@ -1,6 +1,6 @@
-"""The control core and the nodes import neither the simulator nor matplotlib: installing the PID nodes on a robot
-PC needs no PyBullet, and the core runs without ROS; the simulator and its validation do not import the control
-stack (each module imported alone, in a fresh interpreter).
+"""The control core and the nodes import neither the simulator nor matplotlib: installing the PID nodes and the
+bridge on a robot PC needs no PyBullet, and the core runs without ROS; the simulator and its validation do not
+import the control stack (each module imported alone, in a fresh interpreter).
 """
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ import pytest
 CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_controller", "hexa_control.sysid",
         "hexa_control.tuning", "hexa_control.hybrid", "hexa_control.impedance", "hexa_control.ilc",
         "hexa_control.safety", "hexa_control.supervisor_runtime", "hexa_control.trajectory",
-        "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep")
+        "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep", "hexa_hw_bridge.supervision")
 NODES = ("hexa_control.nodes.motor_pid_node", "hexa_control.nodes.hybrid_supervisor_node",
-         "hexa_control.nodes.trajectory_node", "hexa_kinematics.kinematics_node")
+         "hexa_control.nodes.trajectory_node", "hexa_kinematics.kinematics_node", "hexa_hw_bridge.bridge_node")
 SIMULATOR = ("hexa_sim.plant", "hexa_sim.plant_experiments", "hexa_sim.plant_node")
 FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy"),
              "node": ("hexa_sim", "pybullet", "matplotlib"),

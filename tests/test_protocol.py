@@ -23,7 +23,8 @@ MESSAGE = st.one_of(
     st.builds(p.Command, st.tuples(*[I16] * 6)), st.builds(p.Feedback, U32, st.tuples(*[I32] * 6), U16, U16),
     st.builds(p.Heartbeat, U32), st.just(p.Enable()), st.just(p.Disable()), st.just(p.EStop()),
     st.just(p.EStopReset()), st.builds(p.Status, st.integers(0, 2), U16, U16, U16),
-    st.builds(p.FtReading, U32, st.tuples(*[F32] * 6)))
+    st.builds(p.FeedbackFt, U32, st.tuples(*[I32] * 6), U16, U16, st.tuples(*[I16] * 6)), st.just(p.FtTare()),
+    st.builds(p.FtTareAck, st.tuples(*[F32] * 6)))
 
 
 @settings(max_examples=300, deadline=None)
@@ -60,8 +61,19 @@ def test_schema_hash_changes_with_a_layout():
     assert p._schema_hash() == before
 
 
+@settings(max_examples=300, deadline=None)
+@given(wrench=st.tuples(*[st.floats(-400.0, 400.0)] * 3, *[st.floats(-20.0, 20.0)] * 3))
+def test_an_ft_reading_crosses_within_half_a_count_or_clamped(wrench):
+    """FeedbackFt's int16 counts: within half an LSB of the reading inside the range, the range's end beyond it."""
+    got = p.Decoder().feed(p.encode(p.FeedbackFt(0, (0,) * 6, 0, 0, p.FeedbackFt.wrench_counts(wrench)), 0))
+    lsb = (p.FT_FORCE_LSB,) * 3 + (p.FT_TORQUE_LSB,) * 3
+    for w, back, q in zip(wrench, got[0][1].wrench_si(), lsb, strict=True):
+        expected = max(-32767 * q, min(32767 * q, w))
+        assert abs(back - expected) <= 0.5 * q + 1e-9
+
+
 def random_message(rng: random.Random) -> p._Message:
-    kind = rng.choice([p.Command, p.Feedback, p.Status, p.Heartbeat, p.FtReading, p.EStop])
+    kind = rng.choice([p.Command, p.Feedback, p.Status, p.Heartbeat, p.FeedbackFt, p.EStop])
     if kind is p.Command:
         return p.Command(tuple(rng.randint(-12000, 12000) for _ in range(6)))
     if kind is p.Feedback:
@@ -71,8 +83,10 @@ def random_message(rng: random.Random) -> p._Message:
         return p.Status(rng.randint(0, 2), rng.getrandbits(6), rng.getrandbits(16), rng.getrandbits(16))
     if kind is p.Heartbeat:
         return p.Heartbeat(rng.getrandbits(32))
-    if kind is p.FtReading:
-        return p.FtReading(rng.getrandbits(32), tuple(float(rng.randint(-2000, 2000)) / 8 for _ in range(6)))
+    if kind is p.FeedbackFt:
+        return p.FeedbackFt(rng.getrandbits(32), tuple(rng.randint(-100000, 100000) for _ in range(6)),
+                            rng.getrandbits(6), rng.getrandbits(16),
+                            tuple(rng.randint(-32767, 32767) for _ in range(6)))
     return p.EStop()
 
 

@@ -9,7 +9,9 @@
 * dt is the difference of the step stamps; a stamp that does not advance restarts the reference shaping.
 * A learning trial runs from :meth:`start_trial` to :meth:`stop_trial`, which learns from it (eq. 31) when the
   ``learning`` parameter is on; the services call them, or the step itself at the scheduled stamps
-  (``trial_start``, ``trial_duration``, ``trial_period``: the ended trials wait in :attr:`ended`).
+  (``trial_start``, ``trial_duration``, ``trial_period``: the ended trials wait in :attr:`ended`), counted from
+  stamp 0 (``trial_origin`` stamps: the lockstep clock) or from the stamp of the first x_d (``first_desired``: on
+  wall time, where the trajectory starts when the graph is up).
 
 Levels are those of diagnostic_msgs/DiagnosticStatus: 0 OK, 1 WARN, 2 ERROR.
 """
@@ -49,6 +51,8 @@ class SupervisorNodeParams:
                                  read_only=True)
     trial_period: float = spec(0.0, "... and start the next one this much after the last started [s] (0: one trial)",
                                low=0.0, high=1e6, read_only=True)
+    trial_origin: str = spec("stamps", "what trial_start counts from: stamp 0, or the first x_d's stamp (wall time)",
+                             choices=("stamps", "first_desired"), read_only=True)
 
 
 def impedance_overrides(kinematics: HexaKinematics) -> dict:
@@ -104,7 +108,8 @@ class SupervisorRuntime:
         self.trial_started: float | None = None
         self._last_step: float | None = None
         self._schedule = schedule if schedule is not None and schedule.trial_start >= 0.0 else None
-        self._next_trial = None if self._schedule is None else self._schedule.trial_start
+        self._next_trial = None if self._schedule is None or self._schedule.trial_origin != "stamps" else \
+            self._schedule.trial_start
         self.ended: list[TrialResult] = []   # trials ended by the schedule, for the caller to report
 
     @classmethod
@@ -128,7 +133,10 @@ class SupervisorRuntime:
     def force_axes(self) -> bool:
         return bool(self.core.admittance.selection.any())
 
-    def set_desired(self, pose: np.ndarray) -> None:
+    def set_desired(self, pose: np.ndarray, stamp: float) -> None:
+        """x_d stamped ``stamp`` [s] (the first one sets the schedule's origin with ``trial_origin`` first_desired)."""
+        if self.desired is None and self._schedule is not None and self._schedule.trial_origin == "first_desired":
+            self._next_trial = stamp + self._schedule.trial_start
         self.desired = pose
 
     def set_current(self, pose: np.ndarray, now: float) -> None:

@@ -10,6 +10,9 @@ hexa_bridge:
   ros__parameters:
     baud: 115200
     command_timeout: 0.1
+hexa_supervisor:
+  ros__parameters:
+    ft_service: /hexa_bridge/zero_ft_sensor   # the board tares its F/T sensor (names.BRIDGE_ZERO_FT_SERVICE)
 hexa_trajectory:
   ros__parameters:
     rate_hz: 50.0      # the PIDs extrapolate the reference with its rate (as in the sim graph)

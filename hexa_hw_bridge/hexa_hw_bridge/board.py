@@ -1,7 +1,10 @@
 """The Arminno board's side of the protocol (PROTOCOL.md) as the emulator runs it: the firmware's state machine
-with the six motors of Table 1 (hexa_sim.motor_model, eq. 24), encoder counting, the watchdog and the e-stop.
+(encoder counting, the watchdog, the e-stop, the F/T sensor's readings and tare) driving a plant: the six motors
+of Table 1 alone (hexa_sim.motor_model, eq. 24) or the whole robot (hexa_sim.plant.HexaPlant: the closed chains,
+backlash, friction, gravity, an obstacle and the F/T sensor), hardware in the loop.
 No I/O here: :meth:`Board.receive` takes the host's bytes, :meth:`Board.tick` advances to a time and returns
-the bytes the board sends (the emulator process moves them through a pseudo-terminal).
+the bytes the board sends (the emulator process moves them through a pseudo-terminal). The plant runs on the
+board's clock: it never waits for the host.
 """
 from __future__ import annotations
 
@@ -12,6 +15,7 @@ import numpy as np
 
 from hexa_description import load_motors
 from hexa_sim.motor_model import MotorBank
+from hexa_sim.plant import HexaPlant
 
 from . import protocol as p
 
@@ -23,7 +27,8 @@ LATE = 0.025   # [s] a tick later than this (and than two periods) skips the lat
 @dataclass(frozen=True)
 class BoardConfig:
     control_rate_hz: float = 200.0   # Feedback rate [Hz]
-    physics_dt: float = 0.001        # motor model step [s]
+    physics_dt: float = 0.001        # plant step [s]
+    ft_rate_hz: float = 100.0        # FeedbackFt rate [Hz] (a plant with an F/T sensor): every n-th Feedback
     watchdog: float = 0.05           # [s] without a valid host frame: motors off, WATCHDOG
     status_rate_hz: float = 10.0
     version: int = p.PROTOCOL_VERSION   # what HelloAck reports (another value emulates mismatched firmware)
@@ -35,16 +40,27 @@ class BoardConfig:
         if not (0 < self.control_rate_hz <= 5000 and 0 < self.physics_dt <= 0.01 and 0 < self.watchdog <= 10):
             raise ValueError(f"need 0 < control_rate_hz <= 5000, 0 < physics_dt <= 0.01 s, 0 < watchdog <= 10 s, "
                              f"got {self.control_rate_hz}, {self.physics_dt}, {self.watchdog}")
+        ratio = self.control_rate_hz / self.ft_rate_hz if self.ft_rate_hz > 0 else 0.0
+        if not (ratio >= 1.0 and abs(ratio - round(ratio)) < 1e-9):
+            raise ValueError(f"ft_rate_hz must divide control_rate_hz ({self.control_rate_hz} Hz) a whole number of "
+                             f"times, got {self.ft_rate_hz}")
+
+    @property
+    def ft_every(self) -> int:
+        """Feedback periods per FeedbackFt."""
+        return int(round(self.control_rate_hz / self.ft_rate_hz))
 
 
 class Board:
-    """The emulated board from its boot at time ``now`` [s]; the motors start at ``theta0`` [rad]."""
+    """The emulated board from its boot at time ``now`` [s], driving ``plant`` (stepped every ``physics_dt``): a
+    MotorBank, or a HexaPlant, whose F/T sensor the board then reads (FeedbackFt) and tares (FtTare).
+    """
 
-    def __init__(self, config: BoardConfig, theta0, now: float) -> None:
+    def __init__(self, config: BoardConfig, plant: MotorBank | HexaPlant, now: float) -> None:
         self.config = config
-        motors = load_motors()
-        self.resolution = motors.encoder_resolution
-        self.motors = MotorBank(motors, config.physics_dt, np.asarray(theta0, dtype=float))
+        self.resolution = load_motors().encoder_resolution
+        self.plant = plant
+        self.has_ft = isinstance(plant, HexaPlant)
         self.watchdog_trips: list[tuple[float, float]] = []   # (when the motors went off, the last host frame) [s]
         self.feedback_sent = self.rx_frames_total = 0          # since the emulator started (across reboots)
         self._boot_state(now)
@@ -106,6 +122,8 @@ class Board:
         elif isinstance(message, p.Command) and self.state == p.BoardState.ENABLED:
             self.voltage = np.asarray(message.millivolts, dtype=float) * 1e-3
             self.command_seq = seq
+        elif isinstance(message, p.FtTare) and self.has_ft:
+            return self._send(p.FtTareAck(tuple(float(v) for v in self.plant.tare())))
         return b""
 
     def _off(self, state: int) -> None:
@@ -119,7 +137,7 @@ class Board:
     # --- time ---------------------------------------------------------------------------------------------
     def counts(self) -> tuple[int, ...]:
         """Encoder counts from the arms' zero angle (theta = 0 of eq. 3, set at homing)."""
-        return tuple(int(c) for c in np.floor(self.motors.theta / self.resolution))
+        return tuple(int(c) for c in np.rint(self.plant.encoder() / self.resolution))
 
     def _send(self, message) -> bytes:
         frame = p.encode(message, self._seq)
@@ -133,7 +151,7 @@ class Board:
         """The motors to time ``t`` [s] (whole physics steps)."""
         steps = int(math.floor((t - self.sim_time) / self.config.physics_dt + 1e-6))
         if steps > 0:
-            self.motors.step(self.voltage, steps)
+            self.plant.step(self.voltage, steps)
             self.sim_time += steps * self.config.physics_dt
 
     def tick(self, now: float) -> bytes:
@@ -156,7 +174,11 @@ class Board:
         out = bytearray()
         while (due := self.boot + self._latch * period) <= now:
             self._advance(due)
-            out += self._send(p.Feedback(self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF))
+            fields = (self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF)
+            if self.has_ft and self._latch % cfg.ft_every == 0:
+                out += self._send(p.FeedbackFt(*fields, p.FeedbackFt.wrench_counts(self.plant.ft_reading())))
+            else:
+                out += self._send(p.Feedback(*fields))
             self._latch += 1
             self.feedback_sent += 1
         self._advance(now)

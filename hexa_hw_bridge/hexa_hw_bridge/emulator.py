@@ -8,6 +8,11 @@ last bit would be: class Uart) and injects faults: bit errors at ``--bit-error-r
 writes for ``--freeze-seconds``), a reboot (SIGUSR2) and an unplug (SIGHUP: the pty closes and the link
 disappears for ``--unplug-seconds``, then a new pty appears at the same link).
 SIGINT or SIGTERM ends it.
+
+``--plant motor_model`` (the default) drives the six motor models of Table 1 alone; ``--plant pybullet`` the
+PyBullet robot (hardware in the loop: the closed chains, backlash, friction, gravity, the obstacle of
+``--environment`` and the surface options, and the F/T sensor with its noise, read at ``--ft-rate``). Either runs
+on the board's clock (the monotonic clock): it never pauses for the host.
 """
 from __future__ import annotations
 
@@ -23,17 +28,21 @@ from pathlib import Path
 
 import numpy as np
 
-from hexa_description import load_geometry
-from hexa_kinematics import HexaKinematics
+from hexa_description import load_motors
+from hexa_msgs_py.spec import from_values, specs
+from hexa_sim.plant_params import PlantParams
 
 from . import protocol as p
 from .board import Board, BoardConfig
 from .realtime import set_fifo
 
-__all__ = ["LinkFaults", "Uart", "PtyLink", "Emulator", "main"]
+__all__ = ["LinkFaults", "Uart", "PtyLink", "EmulatorParams", "Emulator", "plant_params", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
 REALTIME_PRIORITY = 10   # --realtime: SCHED_FIFO below the bridge's threads (BridgeParams.thread_priority 50)
+# the plant's options on the command line (PlantParams' names, its ranges and defaults)
+PLANT_OPTIONS = ("environment", "surface_height", "surface_slope", "surface_direction", "surface_stiffness",
+                 "surface_damping", "backlash", "friction_torque", "motor_spread", "ft_noise_scale")
 
 
 class LinkFaults:
@@ -139,6 +148,15 @@ class EmulatorParams:
     freeze_seconds: float = 2.0
     unplug_seconds: float = 1.0
     board: BoardConfig = field(default_factory=BoardConfig)
+    plant: PlantParams = field(default_factory=lambda: PlantParams(backend="motor_model"))
+
+
+def plant_params(board: BoardConfig, values: dict | None = None) -> PlantParams:
+    """The emulated robot's PlantParams: ``values`` ({name: value}, checked as a node's parameters are) on the
+    board's physics step and control rate (ValueError with the reason).
+    """
+    return from_values(PlantParams, dict(values or {}, physics_rate_hz=1.0 / board.physics_dt,
+                                         publish_rate_hz=board.control_rate_hz))
 
 
 class Emulator:
@@ -146,9 +164,9 @@ class Emulator:
 
     def __init__(self, params: EmulatorParams) -> None:
         self.params = params
+        plant = params.plant.make_plant(load_motors())   # at the home pose, one control period at 0 V
         now = time.monotonic()
-        theta0 = HexaKinematics(load_geometry()).inverse(load_geometry().home_pose)
-        self.board = Board(params.board, theta0, now)
+        self.board = Board(params.board, plant, now)
         self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
         self.faults_out = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed + 1)
         self.link: PtyLink | None = PtyLink(Path(params.link))
@@ -245,6 +263,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--unplug-seconds", type=float, default=1.0)
     parser.add_argument("--watchdog", type=float, default=0.05, help="firmware watchdog [s]")
     parser.add_argument("--rate", type=float, default=200.0, help="Feedback rate [Hz]")
+    parser.add_argument("--ft-rate", type=float, default=100.0,
+                        help="F/T readings (FeedbackFt) per second, a divisor of --rate (--plant pybullet)")
+    parser.add_argument("--plant", default="motor_model", choices=("motor_model", "pybullet"),
+                        help="what the board drives: the six motor models, or the PyBullet robot with its F/T sensor")
+    for name in PLANT_OPTIONS:
+        meta = specs(PlantParams)[name]
+        parser.add_argument("--" + name.replace("_", "-"), type=meta["type"], default=meta["default"],
+                            choices=meta["choices"], help=f"{meta['description']} (--plant pybullet)")
     parser.add_argument("--schema", type=lambda s: int(s, 0), default=p.SCHEMA_HASH,
                         help="schema hash to report (another value emulates mismatched firmware)")
     parser.add_argument("--realtime", action="store_true",
@@ -252,14 +278,20 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.realtime and (err := set_fifo(REALTIME_PRIORITY)) is not None:
         print(f"no real-time priority ({err}): the board's timing will show this machine's load", flush=True)
+    try:
+        board = BoardConfig(control_rate_hz=args.rate, watchdog=args.watchdog, schema=args.schema,
+                            ft_rate_hz=args.ft_rate)
+        plant = plant_params(board, {name: getattr(args, name) for name in PLANT_OPTIONS} | {"backend": args.plant})
+    except ValueError as err:
+        parser.error(str(err))
     emulator = Emulator(EmulatorParams(
         link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
-        freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds,
-        board=BoardConfig(control_rate_hz=args.rate, watchdog=args.watchdog, schema=args.schema)))
+        freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds, board=board, plant=plant))
     for sig, what in ((signal.SIGUSR1, "freeze"), (signal.SIGUSR2, "reboot"), (signal.SIGHUP, "unplug"),
                       (signal.SIGINT, "stop"), (signal.SIGTERM, "stop")):
         signal.signal(sig, lambda *_, w=what: emulator.request(w))
-    print(f"board emulator on {args.link} ({os.path.realpath(args.link)}), {args.baud} baud", flush=True)
+    print(f"board emulator on {args.link} ({os.path.realpath(args.link)}), {args.baud} baud, plant {args.plant}",
+          flush=True)
     emulator.run(lambda line: print(line, flush=True))
 
 

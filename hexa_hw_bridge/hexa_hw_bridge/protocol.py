@@ -10,21 +10,25 @@ with the CRC-32C (Castagnoli, ``crcmod``'s 'crc-32c') of everything before it. A
 decodes, its length matches and its CRC does; everything else is counted and dropped, never raised.
 
 Units on the wire: voltages in mV (int16), encoder positions in counts (int32), board time in microseconds
-(uint32, wraps), F/T in N and N m (float32).
+(uint32, wraps), F/T in counts of FT_FORCE_LSB [N] and FT_TORQUE_LSB [N m] (int16), a tare's offset in N and N m
+(float32).
 """
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields
 
 import crcmod.predefined
 from cobs import cobs
 
 __all__ = ["PROTOCOL_VERSION", "SCHEMA_HASH", "MESSAGES", "Hello", "HelloAck", "Command", "Feedback", "Heartbeat",
-           "Enable", "Disable", "EStop", "EStopReset", "Status", "FtReading", "FaultFlags", "BoardState",
-           "DecoderStats", "Decoder", "encode", "frame_size", "max_frame_rate", "crc32c"]
+           "Enable", "Disable", "EStop", "EStopReset", "Status", "FeedbackFt", "FtTare", "FtTareAck",
+           "FaultFlags", "BoardState", "FT_FORCE_LSB", "FT_TORQUE_LSB", "DecoderStats", "Decoder", "encode",
+           "frame_size", "max_frame_rate", "crc32c"]
 
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
+FT_FORCE_LSB = 0.01     # [N] per count of FeedbackFt's forces: +-327 N, the HEX-E's +-200 N range covered
+FT_TORQUE_LSB = 0.0005  # [N m] per count of its torques: +-16.4 N m, the HEX-E's +-10 N m covered
 _HEADER = struct.Struct("<BHH")
 _CRC = struct.Struct("<I")
 MAX_PAYLOAD = 240   # bytes: a body stays below 254, so COBS adds exactly one byte
@@ -79,8 +83,8 @@ class _Message:
         return struct.calcsize("<" + cls.LAYOUT)
 
 
-def _six(kind: str):
-    return field(metadata={"count": 6, "kind": kind})
+def _six(kind: str, default=MISSING):
+    return field(default=default, metadata={"count": 6, "kind": kind})
 
 
 @dataclass(frozen=True)
@@ -168,16 +172,44 @@ class Status(_Message):
 
 
 @dataclass(frozen=True)
-class FtReading(_Message):
-    """Board -> host, optional: an F/T sensor wired to the board, [N, N m] in its frame, board time [us]."""
+class FeedbackFt(Feedback):
+    """Board -> host, in place of every n-th Feedback (the F/T rate): Feedback's fields and the F/T sensor's reading
+    latched at the same instant, [Fx, Fy, Fz] in counts of FT_FORCE_LSB and [Tx, Ty, Tz] of FT_TORQUE_LSB, in the
+    sensor's frame, each clamped to the int16 range. A Feedback itself (isinstance), so the encoder path is one.
+    """
 
-    ID, LAYOUT = 0x40, "I6f"
-    time_us: int
-    wrench: tuple = _six("f")
+    ID, LAYOUT = 0x12, "I6iHH6h"
+    wrench: tuple = _six("h", (0,) * 6)
+
+    @staticmethod
+    def wrench_counts(wrench) -> tuple:
+        """[N, N m] (6,) -> the int16 counts on the wire (rounded, clamped)."""
+        lsb = (FT_FORCE_LSB,) * 3 + (FT_TORQUE_LSB,) * 3
+        return tuple(max(-32767, min(32767, round(float(w) / q))) for w, q in zip(wrench, lsb, strict=True))
+
+    def wrench_si(self) -> tuple:
+        """The reading [N, N m]."""
+        return tuple(c * FT_FORCE_LSB for c in self.wrench[:3]) + tuple(c * FT_TORQUE_LSB for c in self.wrench[3:])
+
+
+@dataclass(frozen=True)
+class FtTare(_Message):
+    """Host -> board: tare the F/T sensor ("SET ZERO POINT"); the board answers FtTareAck."""
+
+    ID, LAYOUT = 0x41, ""
+
+
+@dataclass(frozen=True)
+class FtTareAck(_Message):
+    """Board -> host: the tare is done; the offset it removed [N, N m] (the sensor's frame)."""
+
+    ID, LAYOUT = 0x42, "6f"
+    offset: tuple = _six("f")
 
 
 MESSAGES: dict[int, type[_Message]] = {m.ID: m for m in (Hello, HelloAck, Command, Feedback, Heartbeat, Enable,
-                                                          Disable, EStop, EStopReset, Status, FtReading)}
+                                                          Disable, EStop, EStopReset, Status, FeedbackFt, FtTare,
+                                                          FtTareAck)}
 
 
 def _schema_hash() -> int:

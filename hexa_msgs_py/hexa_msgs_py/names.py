@@ -4,7 +4,7 @@ from __future__ import annotations
 __all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
            "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BRIDGE_VOLTAGE", "BASE_FRAME",
            "PLATE_FRAME", "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
-           "motor_command"]
+           "BRIDGE_ZERO_FT_SERVICE", "motor_command"]
 
 N_MOTORS = 6
 #: Joint names in /joint_states and /joint_reference, in motor order.
@@ -26,6 +26,7 @@ TRUE_PLATE_POSE = "/hexa_plant/ground_truth/plate_pose"        # geometry_msgs/P
 TRUE_CONTACT_FORCE = "/hexa_plant/ground_truth/contact_force"  # geometry_msgs/Vector3Stamped
 ZERO_FT_SERVICE = "/hexa_plant/zero_ft_sensor"  # std_srvs/Trigger: tare the F/T sensor ("SET ZERO POINT")
 RESET_SERVICE = "/hexa_plant/reset"             # std_srvs/Trigger: the robot back to home, at rest
+BRIDGE_ZERO_FT_SERVICE = "/hexa_bridge/zero_ft_sensor"  # std_srvs/Trigger: the board tares its F/T sensor
 
 BASE_FRAME = "base_link"   # {O}
 PLATE_FRAME = "plate"      # {P}

@@ -141,7 +141,7 @@ class ClosedLoop:
         x_d = wire_pose(self.schedule.pose(t))
         x_c = wire_pose(self.kinematics.current(theta))
         sup = self.supervisor
-        sup.set_desired(x_d)
+        sup.set_desired(x_d, t)
         sup.set_current(x_c, t)
         if sup.force_axes:
             sup.set_wrench(wrench, t)

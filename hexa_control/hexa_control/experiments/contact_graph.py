@@ -1,27 +1,44 @@
-"""Impedance learning through the node graph: the lockstep sim graph on the PyBullet plant with the contact
-experiment's parameters (:func:`~.contact_experiment.contact_parameters`: the flat obstacle, z force-controlled,
-the touch repeated, a learning trial scheduled on every touch), launched and recorded in a rosbag2 bag. It
-computes what :func:`~.contact_experiment.run_ilc` computes in process, value for value.
+"""Impedance learning through the node graph, with the contact experiment's parameters
+(:func:`~.contact_experiment.contact_parameters`: the flat obstacle, z force-controlled, the touch repeated, a
+learning trial scheduled on every touch), launched and recorded in a rosbag2 bag:
+
+- ``sim``: the lockstep sim graph on the PyBullet plant. It computes what :func:`~.contact_experiment.run_ilc`
+  computes in process, value for value.
+- ``hw``: the hardware path on wall time. The board emulator runs the PyBullet robot with the same obstacle
+  (hardware in the loop: ``hexa_board_emulator --plant pybullet``) on a pseudo-terminal, and the hw graph (the
+  bridge in place of the plant) talks to it at ``baud``. The trials count from the trajectory's start
+  (``trial_origin`` first_desired), which holds home for HW_START_DELAY while the bridge connects and the PIDs take
+  home; the F/T sensor is tared through the supervisor's service at rest before the first touch, as the paper's
+  operator pressed "SET ZERO POINT".
 """
 from __future__ import annotations
 
+import contextlib
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
 
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.cli.launch import Launcher
-from hexa_msgs_py.probe import Probe
+from hexa_msgs_py.graph import load_graph, override
+from hexa_msgs_py.probe import Probe, call_trigger
+from hexa_sim.plant_params import PlantParams
 
 from ..ilc import IlcParams
 from .closed_loop import experiment_graph
 from .contact_experiment import ContactSetup, contact_parameters, z_impedance
 
-__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "run_contact_graph"]
+__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "run_contact_graph", "emulator_arguments"]
+
+TARGETS = ("sim", "hw")
+HW_START_DELAY = 3.0   # [s] the trajectory holds home this long on the hw path (bridge connected, PIDs at home)
+HW_TARE = 1.0          # [s] before the first trial starts: the tare, at rest
 
 ITERATION_TOPIC = "/hexa_supervisor/iteration"
 # what the contact figures need (not /joint_states: the recorder is one more Python process on this 2-core machine)
@@ -29,24 +46,73 @@ BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.P
               names.TRUE_CONTACT_FORCE, "/hexa_supervisor/impedance", ITERATION_TOPIC)
 
 
+def emulator_arguments(setup: ContactSetup) -> list[str]:
+    """hexa_board_emulator's options for the robot of ``setup``: the PyBullet plant, its obstacle and F/T noise."""
+    values = PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale}
+    return ["--plant", "pybullet"] + [a for k, v in values.items() for a in ("--" + k.replace("_", "-"), str(v))]
+
+
+@contextlib.contextmanager
+def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log):
+    """The emulated robot and the hw graph on its tty, with the experiment's parameters (the plant's go to the
+    emulator), the trials counted from the trajectory's start.
+    """
+    from hexa_hw_bridge.emulator_process import EmulatorProcess  # the hardware path only when asked
+
+    params = {node: dict(values) for node, values in params.items() if node != "hexa_plant"}
+    params["hexa_supervisor"]["trial_origin"] = "first_desired"
+    params["hexa_bridge"] = {"baud": baud}
+    with EmulatorProcess(directory / "tty", "--baud", str(baud), *emulator_arguments(setup)) as emulator:
+        graph = override(load_graph("hw", {"port": str(emulator.link)}), directory, params)
+        yield graph, params["hexa_supervisor"]["trial_start"] - HW_TARE
+        for _, line in emulator.lines:
+            node_log(f"[emulator] {line}")
+
+
+def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> None:
+    """Tare the F/T sensor through the supervisor ``tare_at`` [s] after the first x_d's stamp."""
+    if not probe.wait_for(names.POSE_DESIRED, 1, timeout=timeout):
+        raise RuntimeError(f"the trajectory did not start within {timeout} s")
+    first = probe.take(names.POSE_DESIRED)[0][1].header.stamp
+    delay = first.sec + first.nanosec * 1e-9 + tare_at - time.time()
+    time.sleep(max(0.0, delay))
+    answer = call_trigger(probe, "/hexa_supervisor/zero_ft_sensor")
+    if not answer.success:
+        raise RuntimeError(f"the tare failed: {answer.message}")
+    echo(f"tare: {answer.message}")
+
+
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
                       setup: ContactSetup | None = None, timeout: float = 120.0, echo=print,
-                      node_log=lambda line: None, force_desired: float = 0.0) -> list[dict[str, str]]:
-    """Launch the graph, run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial`` (paper units) toward
-    f_d = ``force_desired`` [N] up on the plate, record ``bag`` (a new directory); returns the supervisor's
-    iteration logs ({key: value} of its ~/iteration messages). ``node_log`` hears the nodes' output. RuntimeError
-    when a trial takes longer than ``timeout`` [s].
+                      node_log=lambda line: None, force_desired: float = 0.0, target: str = "sim",
+                      baud: int = 115200) -> list[dict[str, str]]:
+    """Launch the graph of ``target`` (TARGETS), run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial``
+    (paper units) toward f_d = ``force_desired`` [N] up on the plate, record ``bag`` (a new directory); returns the
+    supervisor's iteration logs ({key: value} of its ~/iteration messages). ``node_log`` hears the nodes' output.
+    RuntimeError when a trial takes longer than ``timeout`` [s].
     """
+    if target not in TARGETS:
+        raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
     setup = setup or ContactSetup()
+    if target == "hw":
+        setup = replace(setup, trial=replace(setup.trial, start_delay=HW_START_DELAY))
     imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial, force_desired)
     params = contact_parameters(setup, imp, ilc or IlcParams(), trials)
-    probe = Probe({ITERATION_TOPIC: DiagnosticArray})
+    probe = Probe({ITERATION_TOPIC: DiagnosticArray} | ({names.POSE_DESIRED: PoseStamped} if target == "hw" else {}))
     logs = lambda: [{v.key: v.value for v in d.status[0].values} for _, d in probe.take(ITERATION_TOPIC)]  # noqa
     try:
-        with tempfile.TemporaryDirectory() as tmp:
-            launcher = Launcher(experiment_graph(Path(tmp), params), echo=node_log)
-            echo("launching the lockstep sim graph with the hybrid supervisor (flat obstacle, z force-controlled) ...")
-            with launcher, BagRecorder(bag, BAG_TOPICS) as recorder:
+        with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
+            if target == "hw":
+                graph, tare_at = stack.enter_context(_hardware(Path(tmp), setup, params, baud, node_log))
+                echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud; flat "
+                     f"obstacle, z force-controlled) ...")
+            else:
+                graph, tare_at = experiment_graph(Path(tmp), params), None
+                echo("launching the lockstep sim graph with the hybrid supervisor (flat obstacle, z force-controlled) "
+                     "...")
+            with Launcher(graph, echo=node_log), BagRecorder(bag, BAG_TOPICS) as recorder:
+                if tare_at is not None:
+                    _tare_before_trials(probe, tare_at, timeout, echo)
                 while len(logs()) < trials:
                     done, deadline = len(logs()), time.monotonic() + timeout
                     while len(logs()) == done:

@@ -135,7 +135,7 @@ class HybridSupervisorNode(Node):
             return
         if self.lockstep:
             return self._arrived(msg.header.stamp, "desired", pose)
-        self.runtime.set_desired(pose)
+        self.runtime.set_desired(pose, stamp_to_seconds(msg.header.stamp))
         if not self.runtime.force_axes:
             self._step(msg.header.stamp, now_seconds(self))
 
@@ -175,7 +175,7 @@ class HybridSupervisorNode(Node):
         if inputs is None:
             return
         t = stamp_to_seconds(stamp)
-        self.runtime.set_desired(inputs["desired"])
+        self.runtime.set_desired(inputs["desired"], t)
         self.runtime.set_current(inputs["current"], t)
         if "wrench" in inputs:
             self.runtime.set_wrench(inputs["wrench"], t)

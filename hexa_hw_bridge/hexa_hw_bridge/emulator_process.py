@@ -1,0 +1,57 @@
+"""``hexa_board_emulator`` as a child process (for the experiments through the hardware path, the tests and the
+benchmarks): started on a link path, its stdout lines kept with their receive times, stopped on exit.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+__all__ = ["EmulatorProcess"]
+
+
+class EmulatorProcess:
+    """hexa_board_emulator on ``link`` with ``args``; its stdout lines, as (monotonic receive time, text).
+    ``realtime``: at SCHED_FIFO, for runs that time the board itself (its loop ran 21 ms late once on a loaded
+    2-core machine, and its watchdog with it); not for the closed loop, where its 2000 wake-ups a second at that
+    priority preempt the graph's processes. RuntimeError when the tty does not appear within ``timeout`` [s].
+    """
+
+    def __init__(self, link: Path, *args: str, realtime: bool = False, timeout: float = 20.0) -> None:
+        self.link = Path(link)
+        self.proc = subprocess.Popen([sys.executable, "-m", "hexa_hw_bridge.emulator", "--link", str(self.link),
+                                      *(["--realtime"] if realtime else []), *args],
+                                     stdout=subprocess.PIPE, text=True)
+        self.lines: list[tuple[float, str]] = []
+        threading.Thread(target=self._read, daemon=True).start()
+        deadline = time.monotonic() + timeout
+        while not self.link.exists():
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                self.stop()
+                raise RuntimeError(f"the board emulator did not publish its tty at {self.link} (exit code "
+                                   f"{self.proc.returncode}): {[line for _, line in self.lines[-5:]]}")
+            time.sleep(0.05)
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            self.lines.append((time.monotonic(), line.strip()))
+
+    def signal(self, sig: int) -> float:
+        """Send ``sig``; returns when [s, monotonic]."""
+        t = time.monotonic()
+        os.kill(self.proc.pid, sig)
+        return t
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait(timeout=10)
+
+    def __enter__(self) -> "EmulatorProcess":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()

@@ -1,0 +1,376 @@
+"""The bridge's supervision of the serial link, without rclpy: what ``hexa_bridge`` decides, on any clock.
+
+- **Commands.** One Command frame as soon as the six PIDs have answered a joint state, or ``BATCH_WINDOW`` after
+  the first of them, so the loop sees no more delay than the link's; a motor whose command is older than
+  ``command_timeout`` gets 0 V; without commands, a Command of what holds every ``KEEPALIVE`` feeds the board's
+  watchdog.
+- **The board's state.** While active, a board that reports itself off (its watchdog tripped, an Enable lost, a
+  reboot) gets Hello and Enable again, at most every ``ENABLE_RETRY``; watchdog trips and reboots (the board
+  clock going back) are counted.
+- **Silence.** No Feedback for ``missed_frames`` periods: the board is reported silent; no F/T reading for
+  ``missed_frames`` periods of ``ft_rate_hz``: the sensor is. A missing reading is never replaced by a zero.
+- **The link.** A lost port is closed and reopened with exponential backoff; a board that answers with another
+  protocol is refused and says which.
+- **Stamps.** Feedback and F/T readings carry the board's latch time, mapped to the host clock (BoardClock).
+
+Every method takes the time ``now`` [s] on the caller's clock; the link is anything with BoardLink's methods
+(open, accept, send, poll, quality, close), so a test can run the board emulator's firmware (board.Board) on a
+simulated clock behind it. What the node must publish goes to an :class:`Outputs`. One lock guards the state
+that the caller's two threads (commands and services; the link's I/O) touch.
+"""
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+import numpy as np
+
+from hexa_msgs_py.spec import spec
+
+from . import protocol as p
+from .board_clock import BoardClock
+from .link import BoardLink, HandshakeError, LinkLost
+
+__all__ = ["BridgeParams", "Outputs", "LinkSupervisor", "BATCH_WINDOW", "KEEPALIVE", "ENABLE_RETRY"]
+
+BATCH_WINDOW = 0.002  # [s] after the first of the six commands, send without the missing ones
+ENABLE_RETRY = 0.05   # [s] while active, a board still reporting itself off gets Enable again (a lost Enable)
+KEEPALIVE = 0.01      # [s] without commands, a Command of what holds (stale motors 0 V) feeds the board's watchdog
+BACKOFF_START = 0.2   # [s] first wait before reconnecting; doubles up to backoff_max
+
+
+@dataclass(frozen=True)
+class BridgeParams:
+    port: str = spec("/dev/ttyUSB0", "serial device of the board (read at configure)")
+    baud: int = spec(115200, "UART speed (the board's jumper must agree)", choices=(115200, 1_000_000))
+    rate_hz: float = spec(200.0, "the board's Feedback rate [Hz] (for the silence check)", low=1.0, high=5000.0,
+                          read_only=True)
+    ft_rate_hz: float = spec(100.0, "the board's F/T reading rate [Hz] (for the silence check); 0: the board has no "
+                                    "F/T sensor", low=0.0, high=5000.0, read_only=True)
+    command_timeout: float = spec(0.1, "a motor command older than this [s] is replaced by 0 V", low=0.001,
+                                  high=10.0)
+    missed_frames: int = spec(3, "Feedback (F/T) periods without a frame before the board (sensor) is reported "
+                                 "silent", low=1, high=1000)
+    handshake_timeout: float = spec(1.0, "wait for HelloAck [s]", low=0.05, high=30.0)
+    backoff_max: float = spec(5.0, "longest wait between reconnection attempts [s]", low=0.05, high=120.0)
+    autostart: bool = spec(True, "configure and activate at start, retrying until the port appears",
+                           read_only=True)
+    thread_priority: int = spec(50, "SCHED_FIFO priority of this node's threads (1-99; 0: normal scheduling), as "
+                                    "ros2_control's controller_manager takes; needs CAP_SYS_NICE or an rtprio limit",
+                                low=0, high=99, read_only=True)
+
+
+class Outputs(Protocol):
+    """Where the supervision's results go (the node publishes them); stamps [s] on the caller's clock."""
+
+    def joints(self, angles: np.ndarray, stamp: float) -> None:
+        """The six encoder angles [rad] latched at ``stamp``."""
+
+    def wrench(self, wrench: np.ndarray, stamp: float) -> None:
+        """The F/T reading [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m, sensor frame) latched at ``stamp``."""
+
+    def voltages(self, volts: list[float], stamp: float) -> None:
+        """The six voltages [V] of a Command frame sent at ``stamp``."""
+
+    def tared(self, offset: tuple) -> None:
+        """The board tared the F/T sensor, removing ``offset`` [N, N m]."""
+
+    def log(self, level: str, text: str, throttle: float = 0.0) -> None:
+        """A report: ``level`` 'info', 'warning' or 'error'; ``throttle`` [s]: one that repeats (at most one such
+        report that often).
+        """
+
+
+class LinkSupervisor:
+    """The link to one board and what is decided about it. ``open_link(port, baud)`` makes an unopened link
+    (BoardLink by default); ``resolution`` [rad per count], ``voltage_limit`` [V].
+    """
+
+    def __init__(self, params: BridgeParams, outputs: Outputs, resolution: float, voltage_limit: float,
+                 open_link: Callable[[str, int], BoardLink] = BoardLink) -> None:
+        self.params, self.outputs = params, outputs
+        self.resolution, self.voltage_limit = resolution, voltage_limit
+        self._open_link = open_link
+        self.link: BoardLink | None = None
+        self.lock = threading.Lock()
+        self._commands = [(0.0, -math.inf)] * 6   # (voltage [V], receive time [s])
+        self._updated: set[int] = set()            # motors with a new command since the last Command frame
+        self._batch_started = 0.0
+        self._last_command_sent = -math.inf
+        self.dropped = 0                           # command messages the caller could not read
+        self.want_active = False   # activated: the board must be enabled, also after a reconnect
+        self.active = False        # the caller's lifecycle state is active
+        self._last_enable = -math.inf
+        self._next_attempt = 0.0
+        self._backoff = BACKOFF_START
+        self._last_feedback: float | None = None
+        self._last_ft: float | None = None
+        self.silent = self.ft_silent = False
+        self.status: p.Status | None = None
+        self.faults = 0
+        self.reconnects = self.watchdog_trips = self.reboots = 0
+        self._board_clock = BoardClock()
+        self._ft_extra = 0.0   # [s] a FeedbackFt's longer time on the wire than a Feedback's
+        self.message, self.level = "unconfigured", "warning"
+
+    # --- the link -----------------------------------------------------------------------------------------
+    def connect(self, now: float) -> bool:
+        """Open the port and check the handshake; False (and the reason in ``message``) when it fails."""
+        link = self._open_link(self.params.port, self.params.baud)
+        try:
+            ack = link.open(self.params.handshake_timeout)
+        except (HandshakeError, LinkLost) as err:
+            self.message, self.level = str(err), "error"
+            self.outputs.log("error" if isinstance(err, HandshakeError) else "warning", str(err), throttle=5.0)
+            return False
+        byte_time = 10.0 / self.params.baud
+        self._backoff = BACKOFF_START
+        self._last_feedback = now
+        self._last_ft = now if self.params.ft_rate_hz > 0 else None
+        self._board_clock = BoardClock(transmission=p.frame_size(p.Feedback) * byte_time)
+        self._ft_extra = (p.frame_size(p.FeedbackFt) - p.frame_size(p.Feedback)) * byte_time
+        self.link = link
+        self.message, self.level = (f"connected to {self.params.port}: firmware {ack.firmware:#x}, board "
+                                    f"{ack.board:#x}"), "ok"
+        self.outputs.log("info", self.message)
+        return True
+
+    def disconnect(self, why: str) -> None:
+        if self.link is not None:
+            self.link.close()
+        self.link = None
+        self.message = why
+
+    def send(self, message) -> bool:
+        if self.link is None:
+            return False
+        try:
+            self.link.send(message)
+            return True
+        except LinkLost as err:
+            self.lost(err, None)
+            return False
+
+    def lost(self, err: Exception, now: float | None) -> None:
+        """The port failed: close it and schedule a reconnection (``now``: when; None: at once)."""
+        if self.link is None:
+            return   # closed here on purpose (cleanup, shutdown) while the I/O thread used it
+        self.disconnect(f"port lost: {err}; reconnecting")
+        self.level = "error"
+        self.outputs.log("error", self.message)
+        self._next_attempt = (now if now is not None else -math.inf) + self._backoff
+
+    def reconnect_due(self, now: float) -> bool:
+        """No link while one is wanted, and the backoff has passed."""
+        return self.link is None and self.want_active and now >= self._next_attempt
+
+    def reconnect(self, now: float, first: Callable[[], bool] | None = None) -> bool:
+        """A new link after a lost one (enabling the board if active), or ``first()`` (the caller's configure and
+        activate) if there never was one; on failure the next attempt waits twice as long, up to backoff_max.
+        """
+        if first is not None:
+            ok = first()
+        else:
+            ok = self.connect(now) and (not self.active or self.enable(now))
+            self.reconnects += ok
+        if not ok:
+            self._next_attempt = now + self._backoff
+            self._backoff = min(2.0 * self._backoff, self.params.backoff_max)
+        return ok
+
+    # --- lifecycle ----------------------------------------------------------------------------------------
+    def activate(self, now: float) -> bool:
+        self.want_active = True
+        self.active = self.enable(now)
+        return self.active
+
+    def deactivate(self) -> None:
+        self.want_active = self.active = False
+        self.send(p.Disable())
+
+    def cleanup(self) -> None:
+        self.active = False
+        self.disconnect("closed (cleanup)")
+
+    def shutdown(self) -> None:
+        self.active = False
+        self.send(p.Disable())
+        self.disconnect("shut down")
+
+    def enable(self, now: float) -> bool:
+        self._last_enable = now
+        return self.send(p.Enable())
+
+    # --- commands -----------------------------------------------------------------------------------------
+    def command(self, index: int, voltage: float, now: float) -> None:
+        """Motor ``index``'s (0-5) new voltage [V]."""
+        with self.lock:
+            self._commands[index] = (voltage, now)
+            if not self._updated:
+                self._batch_started = now
+            self._updated.add(index)
+            if len(self._updated) == 6:   # the six PIDs answered the same joint state: send at once (least delay)
+                self._send_command(now)
+
+    def _send_command(self, now: float) -> None:
+        """One Command frame with every motor's latest voltage, 0 V where it is older than command_timeout."""
+        self._updated.clear()
+        self._last_command_sent = now
+        if self.link is None or not self.want_active:
+            return
+        timeout = self.params.command_timeout
+        volts = [v if now - t <= timeout else 0.0 for v, t in self._commands]
+        millivolts = tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v)))) for v in volts)
+        if self.send(p.Command(millivolts)):   # what the board applies on arrival [V], stamped when sent
+            self.outputs.voltages([1e-3 * mv for mv in millivolts], now)
+
+    # --- what arrives -------------------------------------------------------------------------------------
+    def serve(self, clock: Callable[[], float]) -> bool:
+        """One turn of the I/O thread: wait for bytes or the next deadline, then handle what came and what is
+        due. False when there is no link to serve (the caller waits).
+        """
+        link = self.link
+        if link is None:
+            return False
+        try:
+            messages = link.poll(timeout=self.next_deadline() - clock())
+        except LinkLost as err:
+            with self.lock:
+                if self.link is link:
+                    self.lost(err, clock())
+            return True
+        with self.lock:
+            self.handle(messages, clock())
+        return True
+
+    def next_deadline(self) -> float:
+        """The earliest of: the batch window's end, the keepalive, the silence reports [s]."""
+        deadlines = [self._last_command_sent + KEEPALIVE]
+        if self._updated:
+            deadlines.append(self._batch_started + BATCH_WINDOW)
+        if self._last_feedback is not None and not self.silent:
+            deadlines.append(self._last_feedback + self.params.missed_frames / self.params.rate_hz)
+        if self._last_ft is not None and not self.ft_silent:
+            deadlines.append(self._last_ft + self.params.missed_frames / self.params.ft_rate_hz)
+        return min(deadlines)
+
+    def handle(self, messages: list, now: float) -> None:
+        """The messages read at ``now``, then what is due (a batch or keepalive Command, the silence checks)."""
+        for message in messages:
+            if isinstance(message, p.Feedback):
+                self._on_faults(message.faults, now)
+                self._on_feedback(message, now)
+            elif isinstance(message, p.Status):
+                self.status = message
+                self._on_faults(message.faults, now)
+            elif isinstance(message, p.HelloAck):
+                self._on_hello_ack(message, now)
+            elif isinstance(message, p.FtTareAck):
+                self.outputs.tared(message.offset)
+        if self._updated and now - self._batch_started >= BATCH_WINDOW or now - self._last_command_sent >= KEEPALIVE:
+            self._send_command(now)   # not all six answered, or none: send what holds (keeps the watchdog fed)
+        silent = self._last_feedback is not None and \
+            now - self._last_feedback > self.params.missed_frames / self.params.rate_hz
+        if silent and not self.silent:
+            self.outputs.log("error", f"board silent: no Feedback for {1e3 * (now - self._last_feedback):.0f} ms "
+                                      f"(more than {self.params.missed_frames} frames)")
+        self.silent = silent
+        ft_silent = self._last_ft is not None and \
+            now - self._last_ft > self.params.missed_frames / self.params.ft_rate_hz
+        if ft_silent and not self.ft_silent:
+            self.outputs.log("error", f"F/T sensor silent: no reading for {1e3 * (now - self._last_ft):.0f} ms "
+                                      f"(more than {self.params.missed_frames} periods of {self.params.ft_rate_hz} "
+                                      f"Hz); nothing is published in its place")
+        self.ft_silent = ft_silent
+
+    def _on_faults(self, faults: int, now: float) -> None:
+        """Count and report a watchdog trip; while active, enable a board that says it is off (the trip, or an
+        Enable lost on the wire), at most every ENABLE_RETRY.
+        """
+        if faults & p.FaultFlags.WATCHDOG and not self.faults & p.FaultFlags.WATCHDOG and self.want_active:
+            # the board switched the motors off because our frames stopped for its watchdog time (this process
+            # stalled, or the link dropped them)
+            self.watchdog_trips += 1
+            self.outputs.log("warning", "the board's watchdog tripped (no frame from the bridge in time): enabling "
+                                        "it again")
+        self.faults = faults
+        off = faults & p.FaultFlags.WATCHDOG or (self.status is not None
+                                                 and self.status.state == p.BoardState.DISABLED)
+        if self.active and off and not faults & p.FaultFlags.ESTOP and now - self._last_enable >= ENABLE_RETRY:
+            # with a Hello first: a board that rebooted without its time going back (up for more than half a
+            # wrap) ignores Enable until it is greeted again; a greeted board just answers HelloAck
+            self.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+            self.enable(now)
+
+    def _on_feedback(self, fb: p.Feedback, now: float) -> None:
+        """The encoder angles (and the F/T reading of a FeedbackFt), stamped with the board's latch time."""
+        self._last_feedback = now
+        has_ft = isinstance(fb, p.FeedbackFt)
+        # the clock's offset is fitted to a Feedback's wire time: a FeedbackFt is whole that much later
+        stamp, rebooted = self._board_clock.observe(fb.time_us, now - self._ft_extra if has_ft else now)
+        if rebooted:
+            self.reboots += 1
+            self.outputs.log("warning", "the board rebooted (its clock went back): handshaking again")
+            self.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+        self.outputs.joints(np.asarray(fb.counts, dtype=float) * self.resolution, stamp)
+        if has_ft:
+            self._last_ft = now
+            self.outputs.wrench(np.asarray(fb.wrench_si()), stamp)
+        if not self.want_active:
+            self.send(p.Heartbeat(int(now * 1e6) & 0xFFFF_FFFF))
+
+    def _on_hello_ack(self, ack: p.HelloAck, now: float) -> None:
+        """The answer to the Hello after a reboot: check it as at configure, and enable the board if active."""
+        link = self.link
+        if link is None:
+            return   # closed meanwhile (cleanup)
+        try:
+            link.accept(ack)
+        except HandshakeError as err:
+            self.disconnect(str(err))
+            self.level = "error"
+            self.outputs.log("error", self.message)
+            self._next_attempt = now + self._backoff
+            return
+        if self.active:
+            self.enable(now)
+
+    # --- requests -----------------------------------------------------------------------------------------
+    def estop(self) -> tuple[bool, str]:
+        ok = self.send(p.EStop())
+        return ok, "e-stop sent: latched until ~/estop_reset" if ok else "no link to the board"
+
+    def estop_reset(self, now: float) -> tuple[bool, str]:
+        ok = self.send(p.EStopReset()) and self.enable(now)
+        return ok, "e-stop released, board enabled" if ok else "no link to the board"
+
+    def tare(self) -> bool:
+        """Ask the board to tare its F/T sensor (it answers FtTareAck: Outputs.tared)."""
+        return self.send(p.FtTare())
+
+    def diagnostics(self, now: float) -> tuple[str, str, dict]:
+        """(level 'ok' | 'warning' | 'error', message, values) of the link, the board and the F/T sensor."""
+        values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self.reconnects,
+                  "watchdog_trips": self.watchdog_trips, "reboots": self.reboots,
+                  "dropped_messages": self.dropped, "faults": f"{self.faults:#06x}"}
+        level, message = self.level, self.message
+        if self.link is not None:
+            q = self.link.quality()
+            values.update(frames_per_s=f"{q.frames_per_second:.0f}", crc_errors=q.crc_errors, frames_dropped=q.dropped,
+                          sequence_gaps=q.sequence_gaps, rtt_median_ms=f"{q.rtt_median * 1e3:.2f}",
+                          rtt_p99_ms=f"{q.rtt_p99 * 1e3:.2f}")
+            if self._last_ft is not None:
+                values["ft_age_ms"] = f"{1e3 * (now - self._last_ft):.1f}"
+            if self.status is not None:
+                values["board_state"] = ("disabled", "enabled", "estop")[min(self.status.state, 2)]
+            if self.silent:
+                level, message = "error", "board silent: no Feedback"
+            elif self.ft_silent:
+                level, message = "error", "F/T sensor silent: no reading (force control holds)"
+            elif self.faults & (p.FaultFlags.WATCHDOG | p.FaultFlags.ESTOP | p.FaultFlags.OVER_CURRENT):
+                level, message = "warning", f"board faults {self.faults:#06x}"
+            else:
+                level, message = "ok", "connected"
+        return level, message, values

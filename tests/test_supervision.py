@@ -1,0 +1,263 @@
+"""The bridge's link supervision (hexa_hw_bridge.supervision.LinkSupervisor) against the emulator's firmware
+(hexa_hw_bridge.board.Board) on a simulated clock: the frames go through the codec, not through a tty, so every
+time is exact. Batching, keepalive, the watchdog's re-enable, reboot, silence of the board and of the F/T sensor,
+the board clock's stamps, the tare, a lost port.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexa_description import load_motors
+from hexa_hw_bridge import protocol as p
+from hexa_hw_bridge.board import Board, BoardConfig
+from hexa_hw_bridge.emulator import plant_params
+from hexa_hw_bridge.link import BoardLink, LinkLost, LinkQuality
+from hexa_hw_bridge.supervision import BATCH_WINDOW, BridgeParams, LinkSupervisor
+from hexa_sim.motor_model import MotorBank
+
+MOTORS = load_motors()
+HOME = np.full(6, 0.56)
+
+
+class SimLink:
+    """BoardLink's methods over a Board, on the test's clock: what the host sends reaches the board at once, what the
+    board sends is read at the next poll. ``fail``: the port fails at the next call.
+    """
+
+    def __init__(self, board: Board, clock) -> None:
+        self.firmware, self.clock = board, clock   # (BoardLink.accept sets .board to the HelloAck)
+        self.port_name = "sim"
+        self.decoder = p.Decoder()
+        self.pending = bytearray()
+        self.sent: list = []
+        self.fail = False
+        self._seq = 0
+
+    def open(self, timeout: float) -> p.HelloAck:
+        self.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+        ack = next(m for m in self.poll() if isinstance(m, p.HelloAck))
+        return self.accept(ack)
+
+    def accept(self, ack):
+        return BoardLink.accept(self, ack)   # the real check of version and schema
+
+    def send(self, message) -> int:
+        if self.fail:
+            raise LinkLost("sim: write failed")
+        self.sent.append((self.clock.now, message))
+        self.pending += self.firmware.receive(p.encode(message, self._seq), self.clock.now)
+        self._seq = (self._seq + 1) & 0xFFFF
+        return self._seq
+
+    def poll(self, timeout: float = 0.0) -> list:
+        if self.fail:
+            raise LinkLost("sim: read failed")
+        data = bytes(self.pending) + self.firmware.tick(self.clock.now)
+        self.pending.clear()
+        return [m for _, m in self.decoder.feed(data)]
+
+    def quality(self) -> LinkQuality:
+        return LinkQuality(0.0, 0, 0, 0, float("nan"), float("nan"))
+
+    def close(self) -> None:
+        pass
+
+
+class GoneLink(SimLink):
+    def open(self, timeout: float) -> p.HelloAck:
+        raise LinkLost("sim: no such port")
+
+
+class Recorder:
+    """The Outputs: what a node would publish, with the six PIDs answering each joint state with ``volts``."""
+
+    def __init__(self) -> None:
+        self.joint_states: list[tuple[float, np.ndarray]] = []
+        self.wrenches: list[tuple[float, np.ndarray]] = []
+        self.frames: list[tuple[float, list]] = []
+        self.offsets: list[tuple] = []
+        self.lines: list[tuple[str, str]] = []
+        self.answering = range(6)   # the PIDs that answer
+        self.volts = 0.0
+
+    def joints(self, angles, stamp):
+        self.joint_states.append((stamp, angles))
+
+    def wrench(self, wrench, stamp):
+        self.wrenches.append((stamp, wrench))
+
+    def voltages(self, volts, stamp):
+        self.frames.append((stamp, volts))
+
+    def tared(self, offset):
+        self.offsets.append(offset)
+
+    def log(self, level, text, throttle=0.0):
+        self.lines.append((level, text))
+
+
+class Rig:
+    """A supervisor and a board on one clock, stepped in 1 ms."""
+
+    def __init__(self, plant=None, config: BoardConfig | None = None, **params) -> None:
+        self.now = 0.0
+        config = config or BoardConfig()
+        self.board = Board(config, plant or MotorBank(MOTORS, config.physics_dt, HOME), self.now)
+        self.out = Recorder()
+        self.links: list[SimLink] = []
+        self.answers: list[float] = []   # when the PIDs answered a joint state
+        self.sup = LinkSupervisor(BridgeParams(**params), self.out, MOTORS.encoder_resolution, MOTORS.rated.voltage,
+                                  open_link=self._open)
+        assert self.sup.connect(self.now) and self.sup.activate(self.now)
+
+    def _open(self, port, baud):
+        self.links.append(SimLink(self.board, self))
+        return self.links[-1]
+
+    def run(self, seconds: float, board_runs: bool = True, answer: bool = True) -> None:
+        end = self.now + seconds
+        while self.now < end - 1e-12:
+            self.now += 0.001
+            before = len(self.out.joint_states)
+            if board_runs:
+                try:
+                    self.sup.handle(self.links[-1].poll(), self.now)
+                except LinkLost as err:
+                    self.sup.lost(err, self.now)
+            if answer and len(self.out.joint_states) > before:
+                self.answers.append(self.now)
+                for i in self.out.answering:
+                    self.sup.command(i, self.out.volts, self.now)
+
+    def frames_sent(self, kind, since: float = 0.0) -> list:
+        return [m for t, m in self.links[-1].sent if isinstance(m, kind) and t >= since]
+
+
+def test_one_command_frame_per_joint_state_when_all_six_answer():
+    rig = Rig()
+    rig.out.volts = 1.0
+    rig.run(0.5)
+    commands = rig.frames_sent(p.Command)
+    states = len(rig.out.joint_states)
+    assert states == pytest.approx(100, abs=1)             # 200 Hz
+    assert len(commands) == pytest.approx(states, abs=1)   # neither more (no keepalive needed) nor fewer
+    assert commands[-1].millivolts == (1000,) * 6
+    assert rig.board.state == p.BoardState.ENABLED and rig.board.voltage.tolist() == [1.0] * 6
+
+
+def test_a_missing_pid_delays_the_frame_by_the_batch_window_and_its_motor_goes_to_zero():
+    rig = Rig(command_timeout=0.05)
+    rig.out.volts = 2.0
+    rig.run(0.1)
+    rig.out.answering = range(5)   # motor 6's PID stopped
+    start = rig.now
+    rig.run(0.2)
+    late = rig.frames_sent(p.Command, since=start)
+    assert late and all(m.millivolts[:5] == (2000,) * 5 for m in late)
+    assert late[-1].millivolts[5] == 0             # older than command_timeout: 0 V
+    # every frame waited the batch window for the sixth answer, and not longer (the 1 ms steps of this clock)
+    answers = np.array(rig.answers)
+    for sent in (t for t, m in rig.links[-1].sent if isinstance(m, p.Command) and t > start + 0.006):
+        waited = sent - answers[answers <= sent][-1]
+        assert BATCH_WINDOW - 1e-9 <= waited <= BATCH_WINDOW + 0.001 + 1e-9
+
+
+def test_the_keepalive_feeds_the_watchdog_without_commands_and_a_trip_is_reenabled():
+    rig = Rig()
+    rig.run(0.3, answer=False)   # no PID at all: the keepalive alone
+    assert not rig.board.watchdog_trips and rig.board.state == p.BoardState.ENABLED
+    keepalive = [t for t, m in rig.links[-1].sent if isinstance(m, p.Command)]
+    assert np.diff(keepalive).max() <= 0.011 + 1e-9   # KEEPALIVE, on this clock's 1 ms steps
+    rig.run(0.1, board_runs=False)   # this process stalls for 100 ms: the board's 50 ms watchdog trips
+    rig.board.tick(rig.now)
+    assert rig.board.watchdog_trips and rig.board.state == p.BoardState.DISABLED
+    rig.run(0.1)
+    assert rig.sup.watchdog_trips == 1 and rig.board.state == p.BoardState.ENABLED   # enabled again
+
+
+def test_a_reboot_is_seen_by_the_clock_going_back_and_the_board_is_greeted_and_enabled():
+    rig = Rig()
+    rig.run(0.2)
+    rig.board.reboot(rig.now)
+    rig.run(0.2)
+    assert rig.sup.reboots == 1
+    assert rig.board.handshaken and rig.board.state == p.BoardState.ENABLED
+
+
+def test_stamps_are_the_board_latches_on_the_host_clock():
+    """The board latches every 5 ms of its clock: the stamps are 5 ms apart exactly, whatever the read times."""
+    rig = Rig()
+    rig.run(0.5)
+    stamps = np.array([t for t, _ in rig.out.joint_states])
+    assert np.allclose(np.diff(stamps)[5:], 0.005, atol=1e-9)
+
+
+def test_silence_is_reported_and_nothing_is_invented():
+    rig = Rig()
+    rig.run(0.1)
+    n = len(rig.out.joint_states)
+    now = rig.now
+    for _ in range(30):   # the board says nothing for 30 ms (its output is lost), the supervisor runs on
+        rig.now += 0.001
+        rig.board.tick(rig.now)
+        rig.sup.handle([], rig.now)
+    assert rig.sup.silent and len(rig.out.joint_states) == n
+    assert rig.sup.diagnostics(rig.now)[:2] == ("error", "board silent: no Feedback")
+    assert any("board silent" in text for _, text in rig.out.lines)
+    assert rig.now - now > 3 / 200
+
+
+def test_the_robot_in_the_loop_publishes_its_ft_sensor_and_tares_it():
+    config = BoardConfig()
+    plant = plant_params(config, {"backend": "pybullet"}).make_plant(MOTORS)
+    rig = Rig(plant, config)
+    rig.run(0.5)
+    stamps = np.array([t for t, _ in rig.out.wrenches])
+    assert len(stamps) == pytest.approx(50, abs=1)        # 100 Hz
+    assert np.allclose(np.diff(stamps), 0.010, atol=1e-9)  # on the board's latches
+    joint_stamps = {round(t, 9) for t, _ in rig.out.joint_states}
+    assert all(round(t, 9) in joint_stamps for t in stamps)   # the F/T latched with the encoders
+    assert rig.sup.tare()
+    rig.run(0.01)
+    assert len(rig.out.offsets) == 1 and rig.out.offsets[0][2] < -0.3   # the tool's weight, taken out
+    rig.run(0.5)
+    tared = np.array([w for t, w in rig.out.wrenches if t > rig.now - 0.3])
+    assert abs(tared[:, 2].mean()) < 0.1
+    assert rig.sup.diagnostics(rig.now)[0] == "ok"
+
+
+def test_a_board_without_ft_sensor_is_reported_and_no_wrench_is_invented():
+    rig = Rig()   # the motor models: no sensor, while ft_rate_hz expects 100 Hz
+    rig.run(0.1)
+    assert rig.sup.ft_silent and not rig.out.wrenches
+    level, message, _ = rig.sup.diagnostics(rig.now)
+    assert level == "error" and "F/T sensor silent" in message
+    quiet = Rig(ft_rate_hz=0.0)   # declared without a sensor: nothing to report
+    quiet.run(0.1)
+    assert not quiet.sup.ft_silent and quiet.sup.diagnostics(quiet.now)[0] == "ok"
+
+
+def test_a_lost_port_is_reopened_with_backoff_and_the_board_enabled():
+    rig = Rig()
+    rig.run(0.1)
+    rig.links[-1].fail = True
+    rig.run(0.01)
+    assert rig.sup.link is None and rig.sup.level == "error"
+    attempts = []
+
+    def reopen(port, baud):   # the port is gone until t = 1 s: each attempt before fails
+        attempts.append(rig.now)
+        return rig._open(port, baud) if rig.now >= 1.0 else GoneLink(rig.board, rig)
+
+    rig.sup._open_link = reopen
+    while rig.now < 2.0:
+        rig.now += 0.001
+        if rig.sup.reconnect_due(rig.now):
+            rig.sup.reconnect(rig.now)
+        if rig.sup.link is not None:
+            rig.sup.handle(rig.sup.link.poll(), rig.now)
+    gaps = np.diff(attempts)
+    assert len(attempts) >= 3 and np.all(gaps[1:] >= 1.9 * gaps[:-1] - 0.002)   # the backoff doubles
+    assert rig.sup.link is not None and rig.sup.reconnects == 1
+    assert rig.board.state == p.BoardState.ENABLED
