@@ -168,3 +168,24 @@ def test_the_robot_in_the_loop_reports_its_ft_sensor_and_tares_it():
     motors_only.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.FtTare())
     motors_only.run(0.1)
     assert not [m for m in motors_only.received if isinstance(m, (p.FeedbackFt, p.FtTareAck))]
+
+
+def test_the_ft_cable_off_stops_the_readings_and_the_tare_answers():
+    """The emulator's F/T fault: with the sensor's cable off the board sends plain Feedback and leaves FtTare
+    unanswered; an e-stop frame is timed on the board's clock.
+    """
+    from hexa_hw_bridge.emulator import plant_params
+
+    config = BoardConfig(watchdog=5.0)
+    host = Host(config, plant_params(config, {"backend": "pybullet"}).make_plant(load_motors()))
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
+    host.board.ft_connected = False
+    host.send(p.FtTare())
+    host.run(0.1)
+    assert not [m for m in host.received if isinstance(m, (p.FeedbackFt, p.FtTareAck))]
+    assert len([m for m in host.received if isinstance(m, p.Feedback)]) == pytest.approx(20, abs=1)
+    host.board.ft_connected = True
+    host.run(0.1)
+    assert len([m for m in host.received if isinstance(m, p.FeedbackFt)]) == pytest.approx(10, abs=1)
+    host.send(p.EStop())
+    assert host.board.estops == [pytest.approx(0.2)]

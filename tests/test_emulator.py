@@ -1,11 +1,14 @@
 """The emulator's wire (hexa_hw_bridge.emulator): UART timing and the injected faults, on a simulated clock."""
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
 from hexa_hw_bridge import protocol as p
-from hexa_hw_bridge.emulator import LinkFaults, Uart
+from hexa_hw_bridge.board import BoardConfig
+from hexa_hw_bridge.emulator import Emulator, EmulatorParams, LinkFaults, Uart
 
 
 def test_a_frame_is_whole_only_after_its_time_on_the_wire():
@@ -65,3 +68,22 @@ def test_realtime_priority_out_of_range_is_refused():
     with pytest.raises(ValueError, match="0 \\(normal\\) to 99"):
         set_fifo(100)
     assert set_fifo(0) is None   # normal scheduling is always allowed
+
+
+def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
+    """The emulator's loop sleeps 12.5 ms after the board's boot: the board latched Feedback at 0, 5 and 10 ms, and
+    each went onto the wire at its latch (a hardware timer and DMA do not wait for the loop), so two are whole when
+    the loop wakes (3.8 ms each at 115200 baud; the third ends at 13.8 ms). Queued when the loop woke, only the
+    first would be, and the line's capacity would be lost to the stall.
+    """
+    emulator = Emulator(EmulatorParams(link=tmp_path / "tty", board=BoardConfig(watchdog=5.0)))
+    host = os.open(tmp_path / "tty", os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+    try:
+        boot = emulator.board.boot
+        emulator.step(boot + 0.0001)
+        emulator.step(boot + 0.0125)
+        frames = [m for _, m in p.Decoder().feed(os.read(host, 4096)) if isinstance(m, p.Feedback)]
+    finally:
+        os.close(host)
+        emulator.link.close()
+    assert [m.time_us for m in frames] == [0, 5000]

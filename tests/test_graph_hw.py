@@ -6,7 +6,10 @@ from __future__ import annotations
 import os
 import re
 import signal
+import subprocess
+import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +31,12 @@ from graph_tools import (
 )
 from sensor_msgs.msg import JointState
 
+from hexa_control.experiments.contact_experiment import ContactSetup, contact_parameters, z_impedance
+from hexa_control.experiments.contact_graph import emulator_arguments, hw_contact_graph, hw_setup
+from hexa_control.ilc import IlcParams
+from hexa_description import load_motors
 from hexa_hw_bridge import protocol as p
+from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import stamp_to_seconds
 from hexa_msgs_py.graph import load_graph
@@ -255,3 +263,94 @@ def test_the_ft_sensor_through_the_link(tmp_path, emulators):
     assert answer.success and "forwarded to /hexa_bridge/zero_ft_sensor" in answer.message, answer.message
     assert abs(tared) < 0.05, tared
     assert values[-1]["message"] == "connected", values[-1]
+
+
+def test_in_contact_a_silent_ft_sensor_holds_and_an_estop_leaves_the_plate_on_the_obstacle(tmp_path, emulators):
+    """Hardware in the loop, pressing on the contact experiment's obstacle (z force-controlled, the touch's dwell):
+    the F/T sensor's cable off for 2 s: the bridge reports the sensor silent, the supervisor holds its last x_r
+    (republished, unchanged) and says so, and no wrench is published; the cable back on, readings resume. Then an
+    e-stop, still pressing: the board's motors are off within a control period (5 ms) of the frame's send, no
+    voltage is applied after it, and the plate settles on the obstacle without pressing through it (the true contact
+    force stays below the supervisor's collision threshold).
+    """
+    touch = ContactSetup().trial
+    setup = hw_setup(replace(ContactSetup(), trial=replace(touch, segment=4.0)))   # a 4 s dwell
+    params = contact_parameters(setup, z_impedance(HexaKinematics(), 1000.0, 1000.0), IlcParams(law="normalised"), 1)
+    emulator = emulators(tmp_path / "tty", "--ft-off-seconds", "2.0", *emulator_arguments(setup))
+    probe = Probe({names.FT_WRENCH: WrenchStamped, names.DIAGNOSTICS: DiagnosticArray,
+                   names.POSE_DESIRED: PoseStamped, names.POSE_REFERENCE: PoseStamped})
+    launcher = start(hw_contact_graph(tmp_path / "hw", emulator.link, params))
+    origin = lambda: stamp_to_seconds(probe.take(names.POSE_DESIRED)[0][1].header.stamp)   # noqa: E731
+    sleep_until = lambda t: time.sleep(max(0.0, t - time.time()))   # noqa: E731
+    dwell = setup.trial.start_delay + setup.trial.segment   # [s] from the first x_d: the first dwell starts
+    try:
+        assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
+        sleep_until(origin() + setup.trial.start(0) - 1.0)
+        assert call_trigger(probe, "/hexa_supervisor/zero_ft_sensor").success
+        sleep_until(origin() + dwell + 0.3)
+        pressing = [m.wrench.force.z for _, m in probe.take(names.FT_WRENCH)[-20:]]
+        off, off_received = time.time(), time.monotonic()   # the stamps' clock (wall) and the probe's (monotonic)
+        emulator.signal(signal.SIGRTMIN)
+        time.sleep(1.5)
+        silent = probe.take(names.FT_WRENCH)
+        held = [m for _, m in probe.take(names.POSE_REFERENCE) if stamp_to_seconds(m.header.stamp) > off + 0.5]
+        reports = [s for _, d in probe.take(names.DIAGNOSTICS) for s in d.status
+                   if s.name in ("/hexa_supervisor", "/hexa_bridge") and stamp_to_seconds(d.header.stamp) > off + 0.3]
+        time.sleep(1.0)
+        assert probe.take(names.FT_WRENCH)[-1][0] > off_received + 2.0, "the readings did not resume"
+        sleep_until(origin() + dwell + 3.3)   # the same dwell, 1 s after the readings came back
+        before_estop = [m.wrench.force.z for _, m in probe.take(names.FT_WRENCH)[-20:]]
+        called, wall_minus_monotonic = time.monotonic(), time.time() - time.monotonic()
+        assert call_trigger(probe, "/hexa_bridge/estop").success
+        assert wait_until(lambda: any(line.startswith("estop:") for _, line in emulator.lines), 10.0)
+    finally:
+        codes = launcher.stop()
+    assert_clean_exit(launcher, codes)
+    line = next(line for _, line in emulator.lines if line.startswith("estop:"))
+    print(f"pressing {np.mean(pressing):.2f} N; F/T off: {len(held)} held references, last reading "
+          f"{1e3 * (silent[-1][0] - off_received):.0f} ms after; reports {[(s.name, s.message) for s in reports]}; e-stop "
+          f"called at {called:.4f} s, pressing {np.mean(before_estop):.2f} N; {line}")
+    assert np.mean(pressing) > 0.5 and np.mean(before_estop) > 0.5   # in contact both times
+    assert silent[-1][0] < off_received + 0.1                         # nothing published in the sensor's place
+    held_poses = poses([(0.0, m) for m in held])[1]
+    assert len(held) >= 10 and np.ptp(held_poses, axis=0).max() == 0.0   # HOLD_PERIOD 50 ms: the same x_r
+    messages = {s.name: s.message for s in reports}
+    assert "holding" in messages.get("/hexa_supervisor", ""), messages
+    assert "F/T sensor silent" in messages.get("/hexa_bridge", ""), messages
+    # the bridge's log line when it sent the EStop frame, stamped on the wall clock: on the emulator's monotonic one
+    sent_line = next(entry for entry in launcher.lines if "e-stop sent" in entry)
+    sent = float(re.search(r"\[(\d+\.\d+)\]", sent_line).group(1)) - wall_minus_monotonic
+    motors_off = float(line.split("motors off at ")[1].split(" s")[0])
+    print(f"e-stop: sent {1e3 * (sent - called):.1f} ms after the service call, motors off "
+          f"{1e3 * (motors_off - sent):.1f} ms after the send")
+    assert motors_off - sent <= PERIOD, line   # within one control period of the frame's send (12 bytes: 1 ms)
+    assert float(line.split("largest voltage after it ")[1].split(" V")[0]) == 0.0, line
+    peak = float(line.split("peak ")[1].split(" N")[0])
+    assert peak < setup.safety.collision_force, line
+
+
+def test_sysid_through_the_bridge_finds_the_emulated_motors(tmp_path, emulators):
+    """``hexa sysid --source ros`` through the bridge and the emulator's tty (the motor models, Table 1's truth): it
+    fits the voltages the bridge sent, each from its arrival at the board on (--wire-delay), so a and c of eq. (24)
+    come within 5 % of the emulator's.
+    """
+    emulator = emulators(tmp_path / "tty")
+    others = tuple(n.name for n in load_graph("hw").nodes if n.name != "hexa_bridge")
+    launcher = start(hw_graph(tmp_path / "hw", emulator.link, drop=others))
+    out = tmp_path / "identified.yaml"
+    try:
+        run = subprocess.run([sys.executable, "-m", "hexa_msgs_py.cli.main", "sysid", "--source", "ros", "--motors", "1",
+                              "4", "--out", str(out)], capture_output=True, text=True, timeout=120)
+    finally:
+        codes = launcher.stop()
+    assert_clean_exit(launcher, codes)
+    print(run.stdout[-1500:], [line for _, line in emulator.lines])
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "voltages applied (plant or bridge)" in run.stdout
+    truth = load_motors().motors
+    fitted = {int(line.split()[0]): [float(v) for v in line.split()[1:4]] for line in run.stdout.splitlines()
+              if line.strip()[:1].isdigit() and len(line.split()) == 8}
+    assert set(fitted) == {1, 4}, run.stdout
+    for motor, (a, _, c) in fitted.items():
+        model = truth[motor - 1].model
+        assert abs(a / model.a - 1) <= 0.05 and abs(c / model.c - 1) <= 0.05, (motor, a, c, model)

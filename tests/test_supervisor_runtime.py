@@ -3,6 +3,7 @@ from the first x_d (wall time: the hw graph, where the trajectory starts once th
 """
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from hexa_control.supervisor_runtime import SupervisorRuntime
@@ -40,3 +41,25 @@ def test_trials_on_the_stamps_clock_start_at_their_stamps():
 def test_an_unknown_origin_is_refused():
     with pytest.raises(ValueError, match="trial_origin"):
         SupervisorRuntime.from_values({"trial_origin": "boot"}, HexaKinematics())
+
+
+def test_a_silent_ft_sensor_is_noticed_between_steps_and_the_last_reference_held():
+    """With a force axis the node steps on each F/T reading: when the sensor falls silent no step comes, and the
+    check between steps starts the hold on the last x_r instead (never a step on an invented reading).
+    """
+    kin = HexaKinematics()
+    runtime = SupervisorRuntime.from_values({"selection": [0, 0, 1, 0, 0, 0], "input_timeout": 0.2}, kin)
+    home = kin.geometry.home_pose
+    for k in range(100):
+        t = k * DT
+        runtime.set_desired(home, t)
+        runtime.set_current(home, t)
+        runtime.set_wrench(np.zeros(6), t)
+        assert runtime.step(t, t) is not None
+    last = runtime.last_reference.copy()
+    t_last = 99 * DT
+    assert not runtime.stale(t_last + 0.15) and not runtime.holding
+    runtime.set_current(home, t_last + 0.25)   # the encoders go on; the F/T reading does not
+    assert runtime.stale(t_last + 0.25) and runtime.holding and runtime.level == 2
+    assert "F/T reading is older than 0.2 s" in runtime.status
+    assert np.array_equal(runtime.held_reference(), last)

@@ -152,6 +152,20 @@ class SupervisorRuntime:
     def _hold(self, status: str, level: int) -> None:
         self.status, self.level, self.holding = status, level, True
 
+    def stale(self, now: float) -> bool:
+        """Whether x_c, or with a force axis the F/T reading, is older than ``input_timeout`` at ``now`` [s]; if so,
+        the hold starts. The node also asks between steps: with a force axis the steps come with the readings, so a
+        silent sensor stops them, and only this check notices.
+        """
+        if self.current is None:
+            return False
+        timeout = self.input_timeout
+        wrench_age = now - self.wrench[1] if self.force_axes and self.wrench is not None else 0.0
+        if now - self.current[1] > timeout or wrench_age > timeout:
+            self._hold(f"x_c or the F/T reading is older than {timeout} s: holding", ERROR)
+            return True
+        return False
+
     def step(self, stamp: float, now: float) -> np.ndarray | None:
         """x_r for the step stamped ``stamp`` [s], or None: no step (missing or stale inputs, refused: see
         ``status``; :meth:`held_reference` is then what to keep).
@@ -166,10 +180,9 @@ class SupervisorRuntime:
             dt = DEFAULT_DT
         else:
             dt = stamp - prev
-        x_c, received = self.current
-        timeout, force = self.input_timeout, self.force_axes
-        if now - received > timeout or (force and self.wrench is not None and now - self.wrench[1] > timeout):
-            self._hold(f"x_c or the F/T reading is older than {timeout} s: holding", ERROR)
+        x_c = self.current[0]
+        force = self.force_axes
+        if self.stale(now):
             return None
         if self.wrench is None:
             if force:

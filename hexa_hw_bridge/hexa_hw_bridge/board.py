@@ -61,6 +61,8 @@ class Board:
         self.resolution = load_motors().encoder_resolution
         self.plant = plant
         self.has_ft = isinstance(plant, HexaPlant)
+        self.ft_connected = True   # False: the sensor's cable is off (FeedbackFt stops, FtTare is not answered)
+        self.estops: list[float] = []   # when an EStop frame latched the e-stop [s]
         self.watchdog_trips: list[tuple[float, float]] = []   # (when the motors went off, the last host frame) [s]
         self.feedback_sent = self.rx_frames_total = 0          # since the emulator started (across reboots)
         self._boot_state(now)
@@ -94,7 +96,10 @@ class Board:
             self.rx_frames += 1
             self.rx_frames_total += 1
             self.last_host_frame = now
+            before = self.state
             out += self._handle(seq, message)
+            if self.state == p.BoardState.ESTOP != before:
+                self.estops.append(now)
         if self.decoder.stats.dropped != self.rx_errors_seen:
             self.rx_errors_seen = self.decoder.stats.dropped
             self.faults |= p.FaultFlags.RX_ERROR
@@ -122,7 +127,7 @@ class Board:
         elif isinstance(message, p.Command) and self.state == p.BoardState.ENABLED:
             self.voltage = np.asarray(message.millivolts, dtype=float) * 1e-3
             self.command_seq = seq
-        elif isinstance(message, p.FtTare) and self.has_ft:
+        elif isinstance(message, p.FtTare) and self.has_ft and self.ft_connected:
             return self._send(p.FtTareAck(tuple(float(v) for v in self.plant.tare())))
         return b""
 
@@ -155,12 +160,17 @@ class Board:
             self.sim_time += steps * self.config.physics_dt
 
     def tick(self, now: float) -> bytes:
-        """Advance the motors and the firmware to ``now`` [s]; returns the frames due (Feedback, Status).
+        """Advance the motors and the firmware to ``now`` [s]; returns the frames due (Feedback, Status)."""
+        return b"".join(frame for _, frame in self.tick_frames(now))
+
+    def tick_frames(self, now: float) -> list[tuple[float, bytes]]:
+        """:meth:`tick`'s frames, each with the board time [s] it was queued for the UART at.
 
         The encoders are latched on the control period's grid (boot + k / control_rate_hz), as a hardware timer
         would: a late call computes the latches it missed from the motor model, so the emulator's own scheduling
-        does not show in the board times. A call later than LATE (the emulator stalled) skips to the latest latch:
-        a burst of stale angles would only delay the fresh ones on the wire.
+        does not show in the board times. Each Feedback is queued at its latch, as the timer's interrupt would
+        queue it for the UART's DMA. A call later than LATE (the emulator stalled) skips to the latest latch: a
+        burst of stale angles would only delay the fresh ones on the wire.
         """
         cfg = self.config
         period = 1.0 / cfg.control_rate_hz
@@ -171,22 +181,23 @@ class Board:
         due = self.boot + self._latch * period
         if now - due > max(2 * period, LATE):
             self._latch += int((now - due) / period)
-        out = bytearray()
+        out = []
         while (due := self.boot + self._latch * period) <= now:
             self._advance(due)
             fields = (self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF)
-            if self.has_ft and self._latch % cfg.ft_every == 0:
-                out += self._send(p.FeedbackFt(*fields, p.FeedbackFt.wrench_counts(self.plant.ft_reading())))
+            if self.has_ft and self.ft_connected and self._latch % cfg.ft_every == 0:
+                out.append((due, self._send(p.FeedbackFt(*fields,
+                                                         p.FeedbackFt.wrench_counts(self.plant.ft_reading())))))
             else:
-                out += self._send(p.Feedback(*fields))
+                out.append((due, self._send(p.Feedback(*fields))))
             self._latch += 1
             self.feedback_sent += 1
         self._advance(now)
         changed = (self.state, self.faults) != self._reported
         if now >= self._next_status or changed:
-            out += self._send(p.Status(self.state, self.faults, self.rx_frames & 0xFFFF,
-                                       self.rx_errors_seen & 0xFFFF))
+            out.append((now, self._send(p.Status(self.state, self.faults, self.rx_frames & 0xFFFF,
+                                                 self.rx_errors_seen & 0xFFFF))))
             self.faults &= ~p.FaultFlags.RX_ERROR   # reported once
             self._reported = (self.state, self.faults)
             self._next_status = now + 1.0 / cfg.status_rate_hz
-        return bytes(out)
+        return out

@@ -5,14 +5,17 @@ the slave device (what the bridge opens, as it would /dev/ttyUSB0).
 The emulator moves bytes at the UART's speed (baud / 10 bytes a second each way, each byte delivered when its
 last bit would be: class Uart) and injects faults: bit errors at ``--bit-error-rate`` and dropped bytes at
 ``--drop-rate`` on both directions (seeded), and on signals a frozen board (SIGUSR1: no reads, no ticks, no
-writes for ``--freeze-seconds``), a reboot (SIGUSR2) and an unplug (SIGHUP: the pty closes and the link
-disappears for ``--unplug-seconds``, then a new pty appears at the same link).
+writes for ``--freeze-seconds``), a reboot (SIGUSR2), an unplug (SIGHUP: the pty closes and the link
+disappears for ``--unplug-seconds``, then a new pty appears at the same link) and the F/T sensor's cable off
+(SIGRTMIN: no readings for ``--ft-off-seconds``).
 SIGINT or SIGTERM ends it.
 
 ``--plant motor_model`` (the default) drives the six motor models of Table 1 alone; ``--plant pybullet`` the
 PyBullet robot (hardware in the loop: the closed chains, backlash, friction, gravity, the obstacle of
 ``--environment`` and the surface options, and the F/T sensor with its noise, read at ``--ft-rate``). Either runs
-on the board's clock (the monotonic clock): it never pauses for the host.
+on the board's clock (the monotonic clock): it never pauses for the host. With the robot, each e-stop is reported
+with the ground truth an experiment cannot see otherwise: the largest voltage applied after it and the true
+contact force's peak over the ESTOP_WATCH seconds that follow (does the plate fall through the obstacle?).
 """
 from __future__ import annotations
 
@@ -39,6 +42,7 @@ from .realtime import set_fifo
 __all__ = ["LinkFaults", "Uart", "PtyLink", "EmulatorParams", "Emulator", "plant_params", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
+ESTOP_WATCH = 2.0     # [s] after an e-stop, the robot's true contact force is watched this long
 REALTIME_PRIORITY = 10   # --realtime: SCHED_FIFO below the bridge's threads (BridgeParams.thread_priority 50)
 # the plant's options on the command line (PlantParams' names, its ranges and defaults)
 PLANT_OPTIONS = ("environment", "surface_height", "surface_slope", "surface_direction", "surface_stiffness",
@@ -82,12 +86,13 @@ class Uart:
         self.byte_time = 10.0 / baud
         self.buffer = buffer
         self.overflowed = 0
+        self.last_arrival = -math.inf
         self._queue: deque[list] = deque()   # [start of the first byte's transmission [s], bytes]
         self._free_at = -math.inf
 
     def send(self, data: bytes, now: float, since: float | None = None) -> None:
-        """Queue ``data`` at ``now`` [s]; ``since``: the bytes were there since then (read late from the pty, they
-        went onto the wire from that time on).
+        """Queue ``data`` at ``now`` [s]; ``since``: the bytes were there since then (read late from the pty, or
+        queued by the board's timer while the emulator's loop slept), so they went onto the wire from that time on.
         """
         if not data:
             return
@@ -99,7 +104,9 @@ class Uart:
         self._free_at = start + len(data) * self.byte_time
 
     def arrived(self, now: float) -> bytes:
-        """The bytes whose last bit is at the far end by ``now``."""
+        """The bytes whose last bit is at the far end by ``now``; :attr:`last_arrival` [s] is when the last of them
+        was.
+        """
         out = bytearray()
         while self._queue:
             start, data = self._queue[0]
@@ -107,6 +114,7 @@ class Uart:
             if n <= 0:
                 break
             out += data[:n]
+            self.last_arrival = start + n * self.byte_time
             del data[:n]
             if data:
                 self._queue[0][0] = start + n * self.byte_time
@@ -147,6 +155,7 @@ class EmulatorParams:
     seed: int = 0
     freeze_seconds: float = 2.0
     unplug_seconds: float = 1.0
+    ft_off_seconds: float = 1.0
     board: BoardConfig = field(default_factory=BoardConfig)
     plant: PlantParams = field(default_factory=lambda: PlantParams(backend="motor_model"))
 
@@ -157,6 +166,15 @@ def plant_params(board: BoardConfig, values: dict | None = None) -> PlantParams:
     """
     return from_values(PlantParams, dict(values or {}, physics_rate_hz=1.0 / board.physics_dt,
                                          publish_rate_hz=board.control_rate_hz))
+
+
+@dataclass
+class _EstopWatch:
+    time: float            # when the e-stop latched [s]
+    force: float           # |true contact force| then [N]
+    peak: float            # its largest since [N]
+    voltage: float = 0.0   # the largest |voltage| applied since [V]
+    reported: bool = False
 
 
 class Emulator:
@@ -177,11 +195,13 @@ class Emulator:
         self.lost_bytes = 0
         self._frozen_until = 0.0
         self._unplugged_until = 0.0
+        self._ft_off_until = 0.0
+        self._watch: list[_EstopWatch] = []
         self._stop = False
         self._requests: list[str] = []
 
     def request(self, what: str) -> None:
-        """'freeze', 'reboot', 'unplug' or 'stop' (from a signal handler: acted on in the loop)."""
+        """'freeze', 'reboot', 'unplug', 'ft_off' or 'stop' (from a signal handler: acted on in the loop)."""
         self._requests.append(what)
 
     def _act(self, now: float) -> None:
@@ -200,15 +220,20 @@ class Emulator:
                 self._down.clear()
                 self._unwritten = b""
                 self._unplugged_until = now + self.params.unplug_seconds
+            elif what == "ft_off":
+                self._ft_off_until = now + self.params.ft_off_seconds
+                self.board.ft_connected = False
             elif what == "stop":
                 self._stop = True
 
     def step(self, now: float) -> None:
         self._act(now)
+        if not self.board.ft_connected and now >= self._ft_off_until:
+            self.board.ft_connected = True
         if self.link is None:
             if now >= self._unplugged_until:
                 self.link = PtyLink(Path(self.params.link))
-            self.board.tick(now)   # the board runs on (its watchdog sees no host); its output goes nowhere
+            self.board.tick_frames(now)   # the board runs on (its watchdog sees no host); its output goes nowhere
             return
         if now < self._frozen_until:
             return
@@ -222,8 +247,15 @@ class Emulator:
         # stall of the emulator must not delay the host's frames into a false watchdog trip
         self._up.send(self.faults_in.apply(data), now, since=self._last_read)
         self._last_read = now
-        answers = self.board.receive(self._up.arrived(now), now)
-        self._down.send(self.faults_out.apply(answers + self.board.tick(now)), now)
+        # the board runs to the arrival of the host's bytes with the voltages it held, takes them (a Command applies
+        # from its arrival on), and runs on to now; each frame it sends goes on the wire from when it queued it
+        data = self._up.arrived(now)
+        arrival = min(self._up.last_arrival, now) if data else now
+        for queued, frame in self.board.tick_frames(arrival):
+            self._down.send(self.faults_out.apply(frame), now, since=queued)
+        self._down.send(self.faults_out.apply(self.board.receive(data, arrival)), now, since=arrival)
+        for queued, frame in self.board.tick_frames(now):
+            self._down.send(self.faults_out.apply(frame), now, since=queued)
         out = self._unwritten + self._down.arrived(now)
         if out:
             try:
@@ -234,12 +266,34 @@ class Emulator:
             self._unwritten = out[written:][-4096:]
             self.lost_bytes += max(0, len(out) - written - 4096)
 
+    def _watch_estops(self, now: float, report) -> None:
+        """With the robot: the true contact force and the voltages after each e-stop, reported ESTOP_WATCH later."""
+        board = self.board
+        if not board.has_ft:
+            return
+        force = float(np.linalg.norm(board.plant.contact_force())) if self._watch or board.estops else 0.0
+        while len(self._watch) < len(board.estops):
+            self._watch.append(_EstopWatch(board.estops[len(self._watch)], force, force))
+        for w in self._watch:
+            if w.reported:
+                continue
+            w.peak, w.voltage = max(w.peak, force), max(w.voltage, float(np.abs(board.voltage).max()))
+            if now >= w.time + ESTOP_WATCH:
+                w.reported = True
+                report(f"estop: motors off at {w.time:.4f} s; largest voltage after it {w.voltage:.3f} V; true "
+                       f"contact force {w.force:.2f} N at the e-stop, peak {w.peak:.2f} N over the next "
+                       f"{ESTOP_WATCH} s")
+
     def run(self, report=print) -> None:
-        """Serve until stopped; ``report(line)`` hears each watchdog trip (times on the monotonic clock)."""
+        """Serve until stopped; ``report(line)`` hears each watchdog trip and e-stop (times on the monotonic
+        clock).
+        """
         reported = 0
         try:
             while not self._stop:
-                self.step(time.monotonic())
+                now = time.monotonic()
+                self.step(now)
+                self._watch_estops(now, report)
                 for off, last in self.board.watchdog_trips[reported:]:
                     report(f"watchdog: motors off at {off:.4f} s, {1e3 * (off - last):.1f} ms after the last host "
                            f"frame at {last:.4f} s")
@@ -261,6 +315,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--freeze-seconds", type=float, default=2.0)
     parser.add_argument("--unplug-seconds", type=float, default=1.0)
+    parser.add_argument("--ft-off-seconds", type=float, default=1.0, help="SIGRTMIN: the F/T sensor off this long")
     parser.add_argument("--watchdog", type=float, default=0.05, help="firmware watchdog [s]")
     parser.add_argument("--rate", type=float, default=200.0, help="Feedback rate [Hz]")
     parser.add_argument("--ft-rate", type=float, default=100.0,
@@ -279,16 +334,19 @@ def main(argv: list[str] | None = None) -> None:
     if args.realtime and (err := set_fifo(REALTIME_PRIORITY)) is not None:
         print(f"no real-time priority ({err}): the board's timing will show this machine's load", flush=True)
     try:
+        # the motor models are exact over any step: 0.1 ms puts a Command's effect within 0.1 ms of its arrival; the
+        # PyBullet robot steps at its 1 kHz
         board = BoardConfig(control_rate_hz=args.rate, watchdog=args.watchdog, schema=args.schema,
-                            ft_rate_hz=args.ft_rate)
+                            ft_rate_hz=args.ft_rate, physics_dt=1e-4 if args.plant == "motor_model" else 1e-3)
         plant = plant_params(board, {name: getattr(args, name) for name in PLANT_OPTIONS} | {"backend": args.plant})
     except ValueError as err:
         parser.error(str(err))
     emulator = Emulator(EmulatorParams(
         link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
-        freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds, board=board, plant=plant))
+        freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds, ft_off_seconds=args.ft_off_seconds,
+        board=board, plant=plant))
     for sig, what in ((signal.SIGUSR1, "freeze"), (signal.SIGUSR2, "reboot"), (signal.SIGHUP, "unplug"),
-                      (signal.SIGINT, "stop"), (signal.SIGTERM, "stop")):
+                      (signal.SIGRTMIN, "ft_off"), (signal.SIGINT, "stop"), (signal.SIGTERM, "stop")):
         signal.signal(sig, lambda *_, w=what: emulator.request(w))
     print(f"board emulator on {args.link} ({os.path.realpath(args.link)}), {args.baud} baud, plant {args.plant}",
           flush=True)

@@ -340,7 +340,9 @@ class LinkSupervisor:
     # --- requests -----------------------------------------------------------------------------------------
     def estop(self) -> tuple[bool, str]:
         ok = self.send(p.EStop())
-        return ok, "e-stop sent: latched until ~/estop_reset" if ok else "no link to the board"
+        message = "e-stop sent: latched until ~/estop_reset" if ok else "no link to the board"
+        self.outputs.log("warning" if ok else "error", message)
+        return ok, message
 
     def estop_reset(self, now: float) -> tuple[bool, str]:
         ok = self.send(p.EStopReset()) and self.enable(now)

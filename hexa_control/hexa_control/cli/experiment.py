@@ -3,7 +3,9 @@
 * ``position``: identification, tuning, step responses, the helix in each PID mode (Tables 1-3, Figs. 16-21); with
   ``--graph`` the helix also runs through the launched lockstep sim graph, and the two tables are compared.
 * ``ilc``: the impedance learning (Table 4, Figs. 22-24) from both initial sets with the paper's law and the
-  normalised one, and on obstacles the controller is not told of.
+  normalised one, and on obstacles the controller is not told of; with ``--graph sim|hw`` one learning through
+  the launched lockstep sim graph, or through the hardware path (the bridge on the board emulator running the
+  PyBullet robot, on wall time), beside the first touch in process.
 * ``slope``: hybrid control on a slope of unknown pose (Fig. 25) with B_d, K_d given or learnt first (paper law).
 * ``touch``: the learning on one obstacle of the user's choosing, judged per iteration as a touch (the first
   contact's peak, the final force, the contact kept at the end); ``--json`` writes the records.
@@ -113,7 +115,27 @@ def run_contact(report: Path, iterations: int = 40, improved_iterations: int = 1
 
 
 def _run_ilc(args: argparse.Namespace) -> int:
-    run_contact(args.report, args.iterations, args.improved_iterations)
+    if args.graph is None:
+        run_contact(args.report, args.iterations or 40, args.improved_iterations)
+        return 0
+    import tempfile
+
+    from ..experiments.contact_experiment import run_ilc
+    from ..experiments.contact_graph import run_contact_graph
+    from ..ilc import IlcParams
+
+    ilc = IlcParams(law=args.law)
+    iterations = args.iterations or (40 if args.law == "gradient" else 15)
+    first = run_ilc(args.initial, ilc, 1, keep=()).logs[0]   # the first touch in process, for comparison
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp:
+        logs = run_contact_graph(args.bag or Path(tmp) / "ilc_bag", args.initial, ilc, iterations,
+                                 timeout=120.0, target=args.graph, baud=args.baud)
+    peak, final = float(logs[0]["peak_force"]), float(logs[-1]["final_force"])
+    print(f"{args.law} law from B_d^1 = K_d^1 = {args.initial:g} through the {args.graph} graph, {iterations} "
+          f"iterations in {time.monotonic() - t0:.0f} s: first touch peak {peak:.2f} N (in process "
+          f"{first.peak_force[2]:.2f} N, ratio {peak / first.peak_force[2]:.2f}), final force of the last "
+          f"{final:.3f} N")
     return 0
 
 
@@ -128,14 +150,31 @@ def _run_slope(args: argparse.Namespace) -> int:
         last = run_ilc(1.0, iterations=40, keep=()).logs[-1]
         damping, stiffness = float(last.next_damping[2]), float(last.next_stiffness[2])
     force = SLOPE_FORCE if args.force is None else args.force
-    s = run_slope(damping, stiffness, force_desired=force)
-    print(f"slope: B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, f_d {force} N; sliding: max |F| "
-          f"{s.max_force:.3f} N (paper {PAPER_SLOPE['max_force']}), max |T| {s.max_torque:.4f} N m (paper "
-          f"{PAPER_SLOPE['max_torque']}), in contact {100 * s.contact_share:.0f} %, RMS error x "
-          f"{s.rms_error[0] * 1e3:.2f} mm, y {s.rms_error[1] * 1e3:.2f} mm; touch peak {s.touch_force:.2f} N")
+    runs = {"in process": run_slope(damping, stiffness, force_desired=force)}
+    if args.graph == "hw":
+        import tempfile
+
+        from hexa_kinematics import HexaKinematics
+
+        from ..experiments.contact_experiment import slope_figures, slope_setup, z_impedance
+        from ..experiments.contact_graph import run_hw_trial
+
+        setup = slope_setup()
+        with tempfile.TemporaryDirectory() as tmp:
+            run = run_hw_trial(args.bag or Path(tmp) / "slope_bag", setup,
+                               z_impedance(HexaKinematics(), damping, stiffness, force), baud=args.baud)
+        runs["through the hw graph"] = slope_figures(run, setup.trial)
+    print(f"slope: B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, f_d {force} N")
+    for where, s in runs.items():
+        share = "n/a (no ground truth)" if s.contact_share != s.contact_share else f"{100 * s.contact_share:.0f} %"
+        print(f"  {where}, sliding: max |F| {s.max_force:.3f} N (paper {PAPER_SLOPE['max_force']}), max |T| "
+              f"{s.max_torque:.4f} N m (paper {PAPER_SLOPE['max_torque']}), in contact {share}, RMS error x "
+              f"{s.rms_error[0] * 1e3:.2f} mm, y {s.rms_error[1] * 1e3:.2f} mm; touch peak {s.touch_force:.2f} N")
     args.report.mkdir(parents=True, exist_ok=True)
-    report.plot_slope(args.report / "slope.png", s.run, PAPER_SLOPE)
-    print(f"report: {(args.report / 'slope.png').resolve()}")
+    for where, s in runs.items():
+        path = args.report / ("slope.png" if where == "in process" else "slope_hw.png")
+        report.plot_slope(path, s.run, PAPER_SLOPE)
+        print(f"report: {path.resolve()}")
     return 0
 
 
@@ -211,14 +250,29 @@ def register(sub) -> None:
     position.set_defaults(func=_with_simulator(_run))
     ilc = kinds.add_parser("ilc", help="impedance learning (Table 4, Figs. 22-24) and unknown obstacles")
     ilc.add_argument("--report", type=Path, default=Path("report"), help="folder for CSV and PNG")
-    ilc.add_argument("--iterations", type=int, default=40, help="of the paper's law (default 40)")
+    ilc.add_argument("--iterations", type=int,
+                     help="of the paper's law (default 40); with --graph, of the law asked (default 40 for the "
+                          "paper's, 15 for the normalised)")
     ilc.add_argument("--improved-iterations", type=int, default=15, help="of the normalised law (default 15)")
+    ilc.add_argument("--graph", choices=("sim", "hw"),
+                     help="instead, one learning through the launched graph: 'sim' the lockstep sim graph, 'hw' the "
+                          "hardware path (the bridge on the board emulator running the PyBullet robot, on wall time)")
+    ilc.add_argument("--law", choices=("gradient", "normalised"), default="normalised", help="with --graph")
+    ilc.add_argument("--initial", type=float, default=1.0,
+                     help="with --graph: B_d^1 = K_d^1 in the paper's units, N s/mm and N/mm (default 1)")
+    ilc.add_argument("--baud", type=int, choices=(115200, 1_000_000), default=115200, help="with --graph hw")
+    ilc.add_argument("--bag", type=Path, help="with --graph: record the bag here (a new directory)")
     ilc.set_defaults(func=_with_simulator(_run_ilc))
     slope = kinds.add_parser("slope", help="hybrid control on a slope of unknown pose (Fig. 25)")
     slope.add_argument("--report", type=Path, default=Path("report"), help="folder for the PNG")
     slope.add_argument("--damping", type=float, help="B_d of z [N s/m] (default: learnt first)")
     slope.add_argument("--stiffness", type=float, help="K_d of z [N/m] (default: learnt first)")
     slope.add_argument("--force", type=float, help="f_d along z [N] on the plate (default: the study's 0.5 N)")
+    slope.add_argument("--graph", choices=("hw",),
+                       help="also through the hardware path (the bridge on the board emulator running the PyBullet "
+                            "robot, on wall time)")
+    slope.add_argument("--baud", type=int, choices=(115200, 1_000_000), default=115200, help="with --graph hw")
+    slope.add_argument("--bag", type=Path, help="with --graph: record the bag here (a new directory)")
     slope.set_defaults(func=_with_simulator(_run_slope))
     touch = kinds.add_parser("touch", help="the impedance learning on one obstacle, judged as a touch (per iteration: "
                                            "first-contact peak, final force, contact kept)")

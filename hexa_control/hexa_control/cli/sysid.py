@@ -14,6 +14,8 @@ from pathlib import Path
 
 # the simulator, scipy and rclpy are imported when the command runs, not when `hexa` builds its parser
 
+SWEEP_ATTEMPTS = 3   # --source ros: a sweep during which the board's watchdog tripped is done again, this often
+
 
 def read_bag(path: Path, motors: list[int]):
     """[(motor, Sweep)] from a bag: /joint_states positions and /motor_<i>/command (their effort [V]), both at
@@ -81,20 +83,26 @@ def _run(args: argparse.Namespace) -> int:
 
         chirp = replace(study.assembled, **overrides)
         with ros_session("hexa_sysid") as session:
-            io = TopicMotorIO(session, args.period)
+            io = TopicMotorIO(session, args.period, wire_delay=args.wire_delay)
             io.wait_ready()
             runs = []
             for i in motors:
-                io.begin()
-                commanded = record_sweep(io, i, chirp, hold)
-                io.apply(np.zeros(6))
-                session.spin_for(0.1)  # the last applied voltages
+                for _ in range(SWEEP_ATTEMPTS):
+                    trips = io.watchdog_trips
+                    io.begin()
+                    commanded = record_sweep(io, i, chirp, hold)
+                    io.apply(np.zeros(6))
+                    session.spin_for(1.1)  # the last applied voltages, and the bridge's next /diagnostics (1 Hz)
+                    if io.watchdog_trips == trips:
+                        break
+                    print(f"motor {i + 1}: the board's watchdog tripped during the sweep (its motors were off, the "
+                          f"log would not say so): sweeping again")
                 applied = io.applied_sweep(i)
                 sweep = commanded if applied is None else applied
                 delay = args.input_delay if applied is None else 0.0
                 runs.append((sweep, fit_motor_model(sweep, input_delay=delay)))
                 print(f"motor {i + 1}: fitted the " + ("commanded voltages (no applied voltage published)"
-                                                        if applied is None else "voltages the plant applied"))
+                                                        if applied is None else "voltages applied (plant or bridge)"))
         source = "the robot's topics"
     else:
         base = study.unloaded if args.mechanism == "rotors_only" else study.assembled
@@ -129,6 +137,9 @@ def register(sub) -> None:
     parser.add_argument("--input-delay", type=float, default=0.0,
                         help="--bag, or --source ros without an applied-voltage topic: how long after a state its "
                              "command takes effect [s]")
+    parser.add_argument("--wire-delay", type=float, default=0.0021,
+                        help="--source ros through the bridge: from a Command frame's send to its arrival at the board "
+                             "[s] (24 bytes: 2.1 ms at 115200 baud, 0.24 ms at 1 Mbaud)")
     for name, unit in (("amplitude", "V"), ("bias", "V"), ("hold-gain", "V/rad"), ("f-start", "Hz"),
                        ("f-end", "Hz"), ("duration", "s")):
         parser.add_argument(f"--{name}", type=float, help=f"sweep {name} [{unit}] (default: the study's)")

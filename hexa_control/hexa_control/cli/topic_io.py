@@ -3,13 +3,16 @@
 robot; the motor PID nodes must not run meanwhile (they command the same topics).
 
 It also logs every state and every /hexa_plant/applied_voltage message (the voltage the plant held over the period
-that ends at its stamp), so :meth:`TopicMotorIO.applied_sweep` can give the fit what the motor really got: on a
-loaded machine this process is sometimes late, and then the plant holds a command longer than this process thinks,
-or applies 0 V after its command timeout (measured on this VM: a and c 20-48 % low from the commanded log).
+that ends at its stamp) or, through the bridge, every /hexa_bridge/applied_voltage message (a Command frame's
+voltages, stamped when sent; the board applies them on arrival, ``wire_delay`` later), so
+:meth:`TopicMotorIO.applied_sweep` can give the fit what the motor really got: on a loaded machine this process is
+sometimes late, and then the plant holds a command longer than this process thinks, or applies 0 V after its
+command timeout (measured on a loaded 2-core machine: a and c 20-48 % low from the commanded log).
 """
 from __future__ import annotations
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 
@@ -19,7 +22,9 @@ from hexa_msgs_py.convert import MessageError, command_to_msg, msg_to_joints, st
 
 from ..sysid import Sweep
 
-__all__ = ["TopicMotorIO"]
+__all__ = ["TopicMotorIO", "BRIDGE_NODE"]
+
+BRIDGE_NODE = "/hexa_bridge"   # its /diagnostics status name
 
 
 class TopicMotorIO:
@@ -28,12 +33,14 @@ class TopicMotorIO:
     nominal period. A state stream that stops raises TimeoutError, naming the topic.
     """
 
-    def __init__(self, session: RosSession, period: float = 0.005, timeout: float = 1.0) -> None:
-        self.session, self.period, self.timeout = session, period, timeout
+    def __init__(self, session: RosSession, period: float = 0.005, timeout: float = 1.0,
+                 wire_delay: float = 0.0) -> None:
+        self.session, self.period, self.timeout, self.wire_delay = session, period, timeout, wire_delay
         self._latest: tuple[float, np.ndarray] | None = None
         self._read_stamp = -np.inf
         self.states: dict[float, np.ndarray] = {}   # stamp [s] -> positions [rad]
         self.applied: dict[float, np.ndarray] = {}  # stamp [s] -> voltages held over the period ending then [V]
+        self.sent: dict[float, np.ndarray] = {}     # stamp [s] -> voltages the bridge sent then [V]
         self._span = []                             # stamps read since begin()
         node = session.node
         self._pubs = [node.create_publisher(JointState, names.motor_command(i + 1), qos.COMMAND_QOS) for i in range(6)]
@@ -41,7 +48,10 @@ class TopicMotorIO:
         deep = QoSProfile(history=qos.STATE_QOS.history, depth=1000, reliability=qos.STATE_QOS.reliability,
                           durability=qos.STATE_QOS.durability)
         node.create_subscription(JointState, names.JOINT_STATES, self._on_state, deep)
-        node.create_subscription(JointState, names.APPLIED_VOLTAGE, self._on_applied, deep)
+        node.create_subscription(JointState, names.APPLIED_VOLTAGE, lambda m: self._on_voltage(self.applied, m), deep)
+        node.create_subscription(JointState, names.BRIDGE_VOLTAGE, lambda m: self._on_voltage(self.sent, m), deep)
+        node.create_subscription(DiagnosticArray, names.DIAGNOSTICS, self._on_diagnostics, qos.DIAGNOSTICS_QOS)
+        self.watchdog_trips = 0   # the bridge's count (its /diagnostics, 1 Hz): a trip means the motors were off
 
     def _on_state(self, msg: JointState) -> None:
         try:
@@ -51,9 +61,16 @@ class TopicMotorIO:
         self._latest = (stamp_to_seconds(msg.header.stamp), np.asarray(position, dtype=float))
         self.states[self._latest[0]] = self._latest[1]
 
-    def _on_applied(self, msg: JointState) -> None:
+    @staticmethod
+    def _on_voltage(log: dict, msg: JointState) -> None:
         if len(msg.effort) == 6 and np.all(np.isfinite(msg.effort)):
-            self.applied[stamp_to_seconds(msg.header.stamp)] = np.asarray(msg.effort, dtype=float)
+            log[stamp_to_seconds(msg.header.stamp)] = np.asarray(msg.effort, dtype=float)
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name == BRIDGE_NODE:
+                trips = next((v.value for v in status.values if v.key == "watchdog_trips"), "0")
+                self.watchdog_trips = int(trips) if trips.isdigit() else self.watchdog_trips
 
     def wait_ready(self, timeout: float = 10.0) -> None:
         """Wait until the plant (or the bridge) listens to all six commands and a state arrived; else raise."""
@@ -77,23 +94,57 @@ class TopicMotorIO:
         """Start a new log (call before each sweep)."""
         self.states.clear()
         self.applied.clear()
+        self.sent = dict(sorted(self.sent.items())[-1:])   # the frame in effect when the sweep starts
         self._span: list[float] = []
 
     def applied_sweep(self, motor: int) -> Sweep | None:
         """The sweep of ``motor`` (0-based) since :meth:`begin`, rebuilt from the logs: every state from the first to
-        the last one read, each with the voltage applied from it to the next (the applied message stamped at the
-        next state); None when some state has no applied voltage (a bridge without that topic).
+        the last one read, each with the voltage applied from it to the next: the plant's applied message stamped at
+        the next state or, through the bridge, the time average over that period of the frames sent, each in
+        effect from its arrival at the board: ``wire_delay`` (a frame's time on the wire) after its send, or after
+        the frame before it arrived when they were sent faster than the line carries them (a late sweep loop
+        catching up). The states before the first frame logged are dropped. None when neither log covers the
+        sweep.
         """
         if len(self._span) < 2:
             return None
         stamps = np.array(sorted(t for t in self.states if self._span[0] <= t <= self._span[-1]))
-        if len(stamps) < 2 or not all(t in self.applied for t in stamps[1:]):
+        if len(stamps) >= 2 and all(t in self.applied for t in stamps[1:]):
+            voltage = np.array([self.applied[t][motor] for t in stamps[1:]])
+        elif self.sent:
+            sent = sorted(self.sent.items())
+            stamps = stamps[stamps >= sent[0][0] + self.wire_delay]   # from the first frame logged on
+            if len(stamps) < 2:
+                return None
+            t_sent = _arrivals(np.array([t for t, _ in sent]), self.wire_delay)
+            v_sent = np.array([v[motor] for _, v in sent])
+            voltage = np.array([_mean_held(t_sent, v_sent, a, b) for a, b in zip(stamps[:-1], stamps[1:],
+                                                                                    strict=True)])
+        else:
             return None
-        return Sweep(motor=motor, time=stamps[:-1] - stamps[0],
-                     voltage=np.array([self.applied[t][motor] for t in stamps[1:]]),
+        return Sweep(motor=motor, time=stamps[:-1] - stamps[0], voltage=voltage,
                      angle=np.array([self.states[t][motor] for t in stamps[:-1]]))
 
     def apply(self, voltage: np.ndarray) -> None:
         stamp = self.session.node.get_clock().now().to_msg()
         for pub, joint, v in zip(self._pubs, names.JOINT_NAMES, np.asarray(voltage, dtype=float), strict=True):
             pub.publish(command_to_msg(joint, float(v), stamp))
+
+
+def _arrivals(sent: np.ndarray, wire: float) -> np.ndarray:
+    """When frames sent at ``sent`` [s] (sorted) are whole at the far end of a line that takes ``wire`` [s] a
+    frame, one after another: a[k] = max(sent[k], a[k-1]) + wire.
+    """
+    out = np.empty_like(sent)
+    free = -np.inf
+    for k, t in enumerate(sent):
+        free = out[k] = max(t, free) + wire
+    return out
+
+
+def _mean_held(t: np.ndarray, v: np.ndarray, a: float, b: float) -> float:
+    """The time average over [a, b) of the piecewise-constant signal that is v[k] from t[k] on (t sorted, t[0] <= a)."""
+    inside = (t > a) & (t < b)
+    edges = np.concatenate([[a], t[inside], [b]])
+    values = np.concatenate([[v[np.searchsorted(t, a, side="right") - 1]], v[inside]])
+    return float(np.sum(values * np.diff(edges)) / (b - a))

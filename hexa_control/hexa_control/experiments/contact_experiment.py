@@ -34,7 +34,7 @@ from ..safety import SafetyParams
 from .closed_loop import ClosedLoop
 
 __all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
-           "run_slope", "trial_run"]
+           "run_slope", "slope_figures", "slope_setup", "trial_run"]
 
 SETTLE = 0.3  # [s] at home before the tare
 Z_FORCE = (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # the touch and the slope: z force-controlled, the rest position
@@ -211,17 +211,29 @@ def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setu
     """Fig. 25: touch the slope (z force-controlled with B_d, K_d [SI] toward f_d = ``force_desired`` [N] up on the
     plate), slide 30 mm along +x and back with x, y and the orientation position-controlled; learning off.
     """
-    setup = setup or ContactSetup(trial=SLOPE_TRIAL, environment=SLOPE)
-    setup = replace(setup, supervisor=replace(setup.supervisor, learning=False))
+    setup = slope_setup(setup)
     kin = kinematics or HexaKinematics()
     imp = z_impedance(kin, damping, stiffness, force_desired)
     trial = setup.trial
     loop = ClosedLoop.of(contact_parameters(setup, imp, IlcParams(), 1))
     loop.run(trial.start(0) + trial.duration)
-    run = trial_run(loop, trial.start(0), trial.start(0) + trial.duration)
+    return slope_figures(trial_run(loop, trial.start(0), trial.start(0) + trial.duration), trial)
+
+
+def slope_setup(setup: ContactSetup | None = None) -> ContactSetup:
+    """The slope's setup (Fig. 25's trial on SLOPE unless given), learning off."""
+    setup = setup or ContactSetup(trial=SLOPE_TRIAL, environment=SLOPE)
+    return replace(setup, supervisor=replace(setup.supervisor, learning=False))
+
+
+def slope_figures(run: TrialRun, trial: TouchTrial) -> SlopeRun:
+    """The slope's figures of ``run`` (a trial of ``trial``): sliding is the time after the touch's move and before
+    the last segment; the contact share is NaN without the simulator's true contact force.
+    """
     sliding = (run.time >= trial.hold + trial.segment) & (run.time <= trial.duration - trial.segment)
     err = run.current[sliding, :2] - run.desired[sliding, :2]
     return SlopeRun(run=run, max_force=float(np.abs(run.force[sliding]).max()),
                     max_torque=float(np.abs(run.torque[sliding]).max()),
-                    contact_share=float(np.mean(np.linalg.norm(run.true_force[sliding], axis=1) > 0.0)),
+                    contact_share=float(np.mean(np.linalg.norm(run.true_force[sliding], axis=1) > 0.0))
+                    if np.isfinite(run.true_force).all() else float("nan"),
                     rms_error=np.sqrt(np.mean(err ** 2, axis=0)), touch_force=float(np.abs(run.force[~sliding]).max()))

@@ -19,6 +19,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 
@@ -26,15 +27,19 @@ from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.cli.launch import Launcher
-from hexa_msgs_py.graph import load_graph, override
+from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.probe import Probe, call_trigger
 from hexa_sim.plant_params import PlantParams
 
 from ..ilc import IlcParams
+from ..impedance import ImpedanceParams
+from .bag_report import IMPEDANCE_TOPIC, read_bag
 from .closed_loop import experiment_graph
-from .contact_experiment import ContactSetup, contact_parameters, z_impedance
+from .contact_experiment import ContactSetup, TrialRun, contact_parameters, z_impedance
+from .report import resample
 
-__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "run_contact_graph", "emulator_arguments"]
+__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "run_contact_graph", "emulator_arguments",
+           "hw_contact_graph", "hw_setup", "bag_trial_on_ft", "run_hw_trial"]
 
 TARGETS = ("sim", "hw")
 HW_START_DELAY = 3.0   # [s] the trajectory holds home this long on the hw path (bridge connected, PIDs at home)
@@ -52,19 +57,32 @@ def emulator_arguments(setup: ContactSetup) -> list[str]:
     return ["--plant", "pybullet"] + [a for k, v in values.items() for a in ("--" + k.replace("_", "-"), str(v))]
 
 
-@contextlib.contextmanager
-def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log):
-    """The emulated robot and the hw graph on its tty, with the experiment's parameters (the plant's go to the
-    emulator), the trials counted from the trajectory's start.
+def hw_contact_graph(directory: Path, link: Path, params: dict, baud: int = 115200) -> Graph:
+    """The hw graph on the tty ``link`` with a contact experiment's parameters (the plant's belong to the emulator:
+    :func:`emulator_arguments`), the trials counted from the trajectory's start.
     """
-    from hexa_hw_bridge.emulator_process import EmulatorProcess  # the hardware path only when asked
-
+    directory.mkdir(parents=True, exist_ok=True)
     params = {node: dict(values) for node, values in params.items() if node != "hexa_plant"}
     params["hexa_supervisor"]["trial_origin"] = "first_desired"
     params["hexa_bridge"] = {"baud": baud}
+    return override(load_graph("hw", {"port": str(link)}), directory, params)
+
+
+def hw_setup(setup: ContactSetup) -> ContactSetup:
+    """``setup`` on the hardware path: the trajectory holds home HW_START_DELAY first."""
+    return replace(setup, trial=replace(setup.trial, start_delay=HW_START_DELAY))
+
+
+@contextlib.contextmanager
+def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log):
+    """The emulated robot of ``setup`` and the hw graph on its tty; yields the graph and when to tare [s from the
+    first x_d].
+    """
+    from hexa_hw_bridge.emulator_process import EmulatorProcess  # the hardware path only when asked
+
     with EmulatorProcess(directory / "tty", "--baud", str(baud), *emulator_arguments(setup)) as emulator:
-        graph = override(load_graph("hw", {"port": str(emulator.link)}), directory, params)
-        yield graph, params["hexa_supervisor"]["trial_start"] - HW_TARE
+        tare_at = params["hexa_supervisor"]["trial_start"] - HW_TARE
+        yield hw_contact_graph(directory, emulator.link, params, baud), tare_at
         for _, line in emulator.lines:
             node_log(f"[emulator] {line}")
 
@@ -95,7 +113,7 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
     setup = setup or ContactSetup()
     if target == "hw":
-        setup = replace(setup, trial=replace(setup.trial, start_delay=HW_START_DELAY))
+        setup = hw_setup(setup)
     imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial, force_desired)
     params = contact_parameters(setup, imp, ilc or IlcParams(), trials)
     probe = Probe({ITERATION_TOPIC: DiagnosticArray} | ({names.POSE_DESIRED: PoseStamped} if target == "hw" else {}))
@@ -128,3 +146,45 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
         probe.close()
     echo(f"bag {bag}: " + ", ".join(f"{t} {n}" for t, n in counts.items()))
     return logs()[:trials]
+
+
+def bag_trial_on_ft(series: dict, start: float, end: float) -> TrialRun:
+    """The trial stamped [start, end) [s] of a wall-time bag's ``series`` (bag_report.BagRun.series), on the F/T
+    readings' stamps (the board latched each with the encoders, so x_c has the same stamps; x_d and x_r, stamped
+    by their nodes, are interpolated there). No ground truth on the hardware path: true pose and force are NaN, and
+    B_d, K_d are the impedance topic's z at the stamps.
+    """
+    t_ft, wrench = series[names.FT_WRENCH]
+    t_pose, poses = series[names.PLATE_POSE]
+    pose_at = {s: i for i, s in enumerate(np.round(t_pose * 1e6).astype(np.int64))}
+    ft_us = np.round(t_ft * 1e6).astype(np.int64)
+    keep = (t_ft >= start) & (t_ft < end) & np.isin(ft_us, list(pose_at))   # a reading whose x_c was not lost
+    t = t_ft[keep]
+    current = poses[[pose_at[s] for s in ft_us[keep]]]
+    impedance = resample(t, *series[IMPEDANCE_TOPIC])   # rows B_d, K_d, zeta of x..gamma: z at 2 and 8
+    n = len(t)
+    return TrialRun.of(wrench[keep], current, time=t - start, desired=resample(t, *series[names.POSE_DESIRED]),
+                       reference=resample(t, *series[names.POSE_REFERENCE]), true_pose=np.full((n, 6), np.nan),
+                       true_force=np.full((n, 3), np.nan), damping=impedance[:, 2], stiffness=impedance[:, 8])
+
+
+def run_hw_trial(bag: Path, setup: ContactSetup, impedance: ImpedanceParams, echo=print, node_log=lambda line: None,
+                 baud: int = 115200, timeout: float = 60.0) -> TrialRun:
+    """One trial of ``setup`` (HW_START_DELAY first, learning as set) with ``impedance`` through the hardware path,
+    recorded in ``bag`` (a new directory), judged from the bag.
+    """
+    setup = hw_setup(setup)
+    params = contact_parameters(setup, impedance, IlcParams(), 1)
+    probe = Probe({names.POSE_DESIRED: PoseStamped})
+    try:
+        with tempfile.TemporaryDirectory() as tmp, _hardware(Path(tmp), setup, params, baud, node_log) as (graph, tare):
+            echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud) ...")
+            with Launcher(graph, echo=node_log), BagRecorder(bag, BAG_TOPICS):
+                _tare_before_trials(probe, tare, timeout, echo)
+                first = probe.take(names.POSE_DESIRED)[0][1].header.stamp
+                origin = first.sec + first.nanosec * 1e-9
+                time.sleep(max(0.0, origin + setup.trial.start(0) + setup.trial.duration + 0.5 - time.time()))
+    finally:
+        probe.close()
+    start = origin + setup.trial.start(0)
+    return bag_trial_on_ft(read_bag(bag).series, start, start + setup.trial.duration)

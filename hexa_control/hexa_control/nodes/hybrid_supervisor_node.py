@@ -206,12 +206,13 @@ class HybridSupervisorNode(Node):
                 self._publish_impedance()
 
     def _hold(self) -> None:
-        """Wall clock: while steps are refused (stale inputs, a refused reference), republish the held x_r every
-        HOLD_PERIOD so the robot stays where it is (the PIDs stop commanding a stale reference, and the arms would
-        sink unpowered). A late x_d alone is no reason: the PIDs extrapolate the last reference meanwhile.
+        """Wall clock: while steps are refused or stopped (stale inputs, a refused reference), republish the held x_r
+        every HOLD_PERIOD so the robot stays where it is (the PIDs stop commanding a stale reference, and the arms
+        would sink unpowered). A late x_d alone is no reason: the PIDs extrapolate the last reference meanwhile.
         """
         held = self.runtime.held_reference()
         now = now_seconds(self)
+        self.runtime.stale(now)   # a silent F/T sensor stops the steps of a force axis: hold
         if self.runtime.holding and held is not None and now - self._held_at >= HOLD_PERIOD:
             self._pub_ref.publish(pose_to_msg(held, self.get_clock().now().to_msg()))
             self._held_at = now
