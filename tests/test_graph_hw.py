@@ -308,8 +308,8 @@ def test_in_contact_a_silent_ft_sensor_holds_and_an_estop_leaves_the_plate_on_th
     assert_clean_exit(launcher, codes)
     line = next(line for _, line in emulator.lines if line.startswith("estop:"))
     print(f"pressing {np.mean(pressing):.2f} N; F/T off: {len(held)} held references, last reading "
-          f"{1e3 * (silent[-1][0] - off_received):.0f} ms after; reports {[(s.name, s.message) for s in reports]}; e-stop "
-          f"called at {called:.4f} s, pressing {np.mean(before_estop):.2f} N; {line}")
+          f"{1e3 * (silent[-1][0] - off_received):.0f} ms after; reports {[(s.name, s.message) for s in reports]}; "
+          f"e-stop called at {called:.4f} s, pressing {np.mean(before_estop):.2f} N; {line}")
     assert np.mean(pressing) > 0.5 and np.mean(before_estop) > 0.5   # in contact both times
     assert silent[-1][0] < off_received + 0.1                         # nothing published in the sensor's place
     held_poses = poses([(0.0, m) for m in held])[1]
@@ -339,8 +339,8 @@ def test_sysid_through_the_bridge_finds_the_emulated_motors(tmp_path, emulators)
     launcher = start(hw_graph(tmp_path / "hw", emulator.link, drop=others))
     out = tmp_path / "identified.yaml"
     try:
-        run = subprocess.run([sys.executable, "-m", "hexa_msgs_py.cli.main", "sysid", "--source", "ros", "--motors", "1",
-                              "4", "--out", str(out)], capture_output=True, text=True, timeout=120)
+        run = subprocess.run([sys.executable, "-m", "hexa_msgs_py.cli.main", "sysid", "--source", "ros", "--motors",
+                              "1", "4", "--out", str(out)], capture_output=True, text=True, timeout=120)
     finally:
         codes = launcher.stop()
     assert_clean_exit(launcher, codes)
