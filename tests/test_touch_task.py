@@ -70,6 +70,7 @@ def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
     assert python.as_dicts() == records
 
 
+@pytest.mark.slow
 @pytest.mark.graph
 def test_the_touch_through_the_graph_is_the_in_process_touch(capsys):
     assert hexa_main(["experiment", "touch", "--iterations", "2", "--graph"]) == 0
