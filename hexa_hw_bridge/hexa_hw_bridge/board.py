@@ -28,7 +28,7 @@ LATE = 0.025   # [s] a tick later than this (and than two periods) skips the lat
 class BoardConfig:
     control_rate_hz: float = 200.0   # Feedback rate [Hz]
     physics_dt: float = 0.001        # plant step [s]
-    ft_rate_hz: float = 100.0        # FeedbackFt rate [Hz] (a plant with an F/T sensor): every n-th Feedback
+    ft_rate_hz: float = 100.0        # FeedbackFt rate [Hz] (a plant with an F/T sensor): every n-th Feedback; 0 none
     watchdog: float = 0.05           # [s] without a valid host frame: motors off, WATCHDOG
     status_rate_hz: float = 10.0
     version: int = p.PROTOCOL_VERSION   # what HelloAck reports (another value emulates mismatched firmware)
@@ -40,15 +40,15 @@ class BoardConfig:
         if not (0 < self.control_rate_hz <= 5000 and 0 < self.physics_dt <= 0.01 and 0 < self.watchdog <= 10):
             raise ValueError(f"need 0 < control_rate_hz <= 5000, 0 < physics_dt <= 0.01 s, 0 < watchdog <= 10 s, "
                              f"got {self.control_rate_hz}, {self.physics_dt}, {self.watchdog}")
-        ratio = self.control_rate_hz / self.ft_rate_hz if self.ft_rate_hz > 0 else 0.0
-        if not (ratio >= 1.0 and abs(ratio - round(ratio)) < 1e-9):
-            raise ValueError(f"ft_rate_hz must divide control_rate_hz ({self.control_rate_hz} Hz) a whole number of "
-                             f"times, got {self.ft_rate_hz}")
+        ratio = self.control_rate_hz / self.ft_rate_hz if self.ft_rate_hz > 0 else 1.0
+        if not (self.ft_rate_hz >= 0 and ratio >= 1.0 and abs(ratio - round(ratio)) < 1e-9):
+            raise ValueError(f"ft_rate_hz must be 0 (no F/T readings sent) or divide control_rate_hz "
+                             f"({self.control_rate_hz} Hz) a whole number of times, got {self.ft_rate_hz}")
 
     @property
     def ft_every(self) -> int:
-        """Feedback periods per FeedbackFt."""
-        return int(round(self.control_rate_hz / self.ft_rate_hz))
+        """Feedback periods per FeedbackFt (0: none)."""
+        return int(round(self.control_rate_hz / self.ft_rate_hz)) if self.ft_rate_hz > 0 else 0
 
 
 class Board:
@@ -185,7 +185,7 @@ class Board:
         while (due := self.boot + self._latch * period) <= now:
             self._advance(due)
             fields = (self._time_us(due), self.counts(), self.faults, self.command_seq & 0xFFFF)
-            if self.has_ft and self.ft_connected and self._latch % cfg.ft_every == 0:
+            if self.has_ft and self.ft_connected and cfg.ft_every and self._latch % cfg.ft_every == 0:
                 out.append((due, self._send(p.FeedbackFt(*fields,
                                                          p.FeedbackFt.wrench_counts(self.plant.ft_reading())))))
             else:

@@ -162,10 +162,11 @@ class EmulatorParams:
 
 def plant_params(board: BoardConfig, values: dict | None = None) -> PlantParams:
     """The emulated robot's PlantParams: ``values`` ({name: value}, checked as a node's parameters are) on the
-    board's physics step and control rate (ValueError with the reason).
+    board's physics step (ValueError with the reason). The board latches on its own grid; the plant's publish rate
+    only sets its first step at 0 V (1 ms, so every sensor has a reading).
     """
-    return from_values(PlantParams, dict(values or {}, physics_rate_hz=1.0 / board.physics_dt,
-                                         publish_rate_hz=board.control_rate_hz))
+    physics = 1.0 / board.physics_dt
+    return from_values(PlantParams, dict(values or {}, physics_rate_hz=physics, publish_rate_hz=min(1000.0, physics)))
 
 
 @dataclass
@@ -337,7 +338,8 @@ def main(argv: list[str] | None = None) -> None:
         # the motor models are exact over any step: 0.1 ms puts a Command's effect within 0.1 ms of its arrival; the
         # PyBullet robot steps at its 1 kHz
         board = BoardConfig(control_rate_hz=args.rate, watchdog=args.watchdog, schema=args.schema,
-                            ft_rate_hz=args.ft_rate, physics_dt=1e-4 if args.plant == "motor_model" else 1e-3)
+                            ft_rate_hz=args.ft_rate if args.plant == "pybullet" else 0.0,
+                            physics_dt=1e-4 if args.plant == "motor_model" else 1e-3)
         plant = plant_params(board, {name: getattr(args, name) for name in PLANT_OPTIONS} | {"backend": args.plant})
     except ValueError as err:
         parser.error(str(err))
