@@ -236,7 +236,9 @@ def test_the_ft_sensor_through_the_link(tmp_path, emulators):
     """
     emulator = emulators(tmp_path / "tty", "--plant", "pybullet")
     probe = Probe({names.FT_WRENCH: WrenchStamped, names.DIAGNOSTICS: DiagnosticArray})
-    launcher = start(hw_graph(tmp_path / "hw", emulator.link))
+    # the robot holds home throughout (the helix would start after 2.5 s: the tool's inertia moved the tare by
+    # 0.035 N once)
+    launcher = start(hw_graph(tmp_path / "hw", emulator.link, hexa_trajectory={"start_delay": 30.0}))
     try:
         assert probe.wait_for(names.FT_WRENCH, 50, timeout=40), "\n".join(launcher.lines[-30:])
         probe.clear()
@@ -261,7 +263,9 @@ def test_the_ft_sensor_through_the_link(tmp_path, emulators):
     assert np.all(np.abs(np.diff(stamps) / 0.010 - np.round(np.diff(stamps) / 0.010)) < 0.05)
     assert abs(untared + 0.05 * 9.81) < 0.1, untared   # the tool (50 g) hangs from the sensor
     assert answer.success and "forwarded to /hexa_bridge/zero_ft_sensor" in answer.message, answer.message
-    assert abs(tared) < 0.05, tared
+    # at rest: the mean of 100 readings of 0.15 N noise (0.015 N sigma) less the tare's zero, itself a mean over
+    # 0.5 s of the 50 Hz filtered reading (about 50 independent samples: 0.021 N); 4 sigma of the difference
+    assert abs(tared) < 0.1, tared
     assert values[-1]["message"] == "connected", values[-1]
 
 
