@@ -6,9 +6,14 @@ PKGS   := hexa_description hexa_kinematics hexa_control hexa_sim hexa_hw_bridge 
 STAMP  := $(VENV)/.hexa-installed
 export ROS_LOG_DIR ?= $(CURDIR)/.ros_log
 
-.PHONY: setup test test-fast demo bench train-fk clean
+.PHONY: setup system test test-fast demo bench train-fk clean
 
-setup: $(STAMP)
+setup: system $(STAMP)
+
+# What the tests need from the system: iproute2's `ip` (the two-host test's network namespaces). Installed only
+# when missing (apt needs root, as CI runs).
+system:
+	@command -v ip >/dev/null || (apt-get update -qq && apt-get install -y -qq iproute2)
 
 # Idempotent: the venv is made once; requirements and the editable packages are (re)installed only when
 # requirements.txt or a package's setup.py / package.xml changed since the last install.

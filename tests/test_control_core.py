@@ -187,3 +187,21 @@ def test_vector_conversion_round_trips_and_refuses_nan():
         vector_to_msg([0.0, float("nan"), 0.0], Time())
     with pytest.raises(MessageError, match="x, y, z"):
         vector_to_msg([0.0, 1.0], Time())
+
+
+def test_a_timed_out_reference_holds_the_angle_measured_then():
+    """Its publisher gone (a dead node, a cut network), the loop holds where the arm was when the reference timed
+    out, and drives it back there; a fresh reference takes over again.
+    """
+    from hexa_control.motor_controller import TIMED_OUT, MotorController
+
+    motors = load_motors()
+    ctrl = MotorController.from_values({"motor_index": 1, "reference_timeout": 0.1}, motors)
+    ctrl.set_reference(0.5, 0.0, 0.0, 0.0)
+    assert ctrl.step(0.005, 0.5, 0.005) is not None and ctrl.status == "tracking"
+    held = ctrl.step(0.2, 0.52, 0.2)            # 0.2 s later: timed out at 0.52 rad
+    assert ctrl.status == TIMED_OUT and held is not None
+    above = ctrl.step(0.21, 0.53, 0.21)   # past the held angle one way, then the other: driven back each time
+    assert above < ctrl.step(0.22, 0.51, 0.22)
+    ctrl.set_reference(0.6, 0.0, 0.23, 0.23)
+    assert ctrl.step(0.235, 0.52, 0.235) > 0 and ctrl.status == "tracking"

@@ -7,8 +7,9 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   their load;
 * **rate gate**: at most one new command per 1/rate_hz of measurement time (20 % margin for stamp jitter); in
   between, the last command holds;
-* **reference timeout**: no command when the reference was received more than ``reference_timeout`` ago (the
-  plant's or bridge's command timeout then applies 0 V); the loop restarts afresh when a reference comes back;
+* **reference timeout**: when the reference was received more than ``reference_timeout`` ago (its publisher died,
+  or the network to it did), the loop holds the angle measured at that moment, as it holds at start: unpowered,
+  the arms would sink. A fresh reference takes over again;
 * **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
   velocity (at most ``reference_timeout`` ahead);
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
@@ -27,9 +28,10 @@ from hexa_msgs_py.spec import from_values, spec
 from .pid import PidParams
 from .position_loop import LoopParams, PositionLoop, encoder_defaults, extrapolate
 
-__all__ = ["HOLDING", "MotorSelection", "Reference", "MotorController"]
+__all__ = ["HOLDING", "TIMED_OUT", "MotorSelection", "Reference", "MotorController"]
 
 HOLDING = "holding the start angle (no reference yet)"
+TIMED_OUT = "reference timed out: holding the angle it had then"
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,7 @@ class MotorController:
         self.commanded_at: float | None = None    # when it was computed [s, node clock]
         self.status = "waiting for a reference"
         self._start_angle: float | None = None
+        self._held: float | None = None           # the angle held since the reference timed out [rad]
         self._last_time: float | None = None      # stamp of the last measurement used [s]
 
     @staticmethod
@@ -90,7 +93,7 @@ class MotorController:
 
     def step(self, t: float, measurement: float, now: float) -> float | None:
         """The voltage [V] to command for the measured angle [rad] stamped ``t``, or None: do not command (no
-        reference yet and no hold at start, or the reference timed out).
+        reference yet and no hold at start).
         """
         reference = self.reference
         if reference is None:
@@ -105,10 +108,13 @@ class MotorController:
             prev = None
         if prev is not None and t - prev < 0.8 / params.rate_hz:
             return self.command
-        if now - reference.received > params.reference_timeout:
-            self.status = "reference timed out: not commanding"
-            self._last_time = None
-            return None
+        timed_out = now - reference.received > params.reference_timeout
+        if timed_out:
+            if self._held is None:
+                self._held = measurement
+            reference = Reference(self._held, 0.0, t, now)
+        else:
+            self._held = None
         self._last_time = t
         if prev is None:
             self.loop.reset()
@@ -117,7 +123,7 @@ class MotorController:
             dt = t - prev
         target = extrapolate(reference.position, reference.velocity, reference.stamp, t, params.reference_timeout)
         self.command = self.loop.update(t, target, measurement, dt, reference.velocity)
-        self.status = "tracking" if self.reference is not None else HOLDING
+        self.status = TIMED_OUT if timed_out else "tracking" if self.reference is not None else HOLDING
         self.commanded_at = now
         return self.command
 

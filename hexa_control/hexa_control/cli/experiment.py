@@ -130,7 +130,8 @@ def _run_ilc(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     with tempfile.TemporaryDirectory() as tmp:
         logs = run_contact_graph(args.bag or Path(tmp) / "ilc_bag", args.initial, ilc, iterations,
-                                 timeout=120.0, target=args.graph, baud=args.baud)
+                                 timeout=120.0, target=args.graph, baud=args.baud,
+                                 bit_error_rate=args.bit_error_rate)
     peak, final = float(logs[0]["peak_force"]), float(logs[-1]["final_force"])
     print(f"{args.law} law from B_d^1 = K_d^1 = {args.initial:g} through the {args.graph} graph, {iterations} "
           f"iterations in {time.monotonic() - t0:.0f} s: first touch peak {peak:.2f} N (in process "
@@ -261,6 +262,8 @@ def register(sub) -> None:
     ilc.add_argument("--initial", type=float, default=1.0,
                      help="with --graph: B_d^1 = K_d^1 in the paper's units, N s/mm and N/mm (default 1)")
     ilc.add_argument("--baud", type=int, choices=(115200, 1_000_000), default=115200, help="with --graph hw")
+    ilc.add_argument("--bit-error-rate", type=float, default=0.0,
+                     help="with --graph hw: the link's bit error rate, both ways (the emulator's)")
     ilc.add_argument("--bag", type=Path, help="with --graph: record the bag here (a new directory)")
     ilc.set_defaults(func=_with_simulator(_run_ilc))
     slope = kinds.add_parser("slope", help="hybrid control on a slope of unknown pose (Fig. 25)")

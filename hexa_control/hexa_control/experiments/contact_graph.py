@@ -74,13 +74,14 @@ def hw_setup(setup: ContactSetup) -> ContactSetup:
 
 
 @contextlib.contextmanager
-def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log):
-    """The emulated robot of ``setup`` and the hw graph on its tty; yields the graph and when to tare [s from the
-    first x_d].
+def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log, link_faults=()):
+    """The emulated robot of ``setup`` (and ``link_faults``, the emulator's fault options) and the hw graph on its
+    tty; yields the graph and when to tare [s from the first x_d].
     """
     from hexa_hw_bridge.emulator_process import EmulatorProcess  # the hardware path only when asked
 
-    with EmulatorProcess(directory / "tty", "--baud", str(baud), *emulator_arguments(setup)) as emulator:
+    with EmulatorProcess(directory / "tty", "--baud", str(baud), *link_faults,
+                         *emulator_arguments(setup)) as emulator:
         tare_at = params["hexa_supervisor"]["trial_start"] - HW_TARE
         yield hw_contact_graph(directory, emulator.link, params, baud), tare_at
         for _, line in emulator.lines:
@@ -103,11 +104,12 @@ def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> N
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
                       setup: ContactSetup | None = None, timeout: float = 120.0, echo=print,
                       node_log=lambda line: None, force_desired: float = 0.0, target: str = "sim",
-                      baud: int = 115200) -> list[dict[str, str]]:
+                      baud: int = 115200, bit_error_rate: float = 0.0) -> list[dict[str, str]]:
     """Launch the graph of ``target`` (TARGETS), run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial``
     (paper units) toward f_d = ``force_desired`` [N] up on the plate, record ``bag`` (a new directory); returns the
     supervisor's iteration logs ({key: value} of its ~/iteration messages). ``node_log`` hears the nodes' output.
-    RuntimeError when a trial takes longer than ``timeout`` [s].
+    RuntimeError when a trial takes longer than ``timeout`` [s]. On ``hw``: the link at ``baud`` with
+    ``bit_error_rate`` both ways.
     """
     if target not in TARGETS:
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
@@ -121,7 +123,8 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
     try:
         with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
             if target == "hw":
-                graph, tare_at = stack.enter_context(_hardware(Path(tmp), setup, params, baud, node_log))
+                faults = ("--bit-error-rate", str(bit_error_rate)) if bit_error_rate else ()
+                graph, tare_at = stack.enter_context(_hardware(Path(tmp), setup, params, baud, node_log, faults))
                 echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud; flat "
                      f"obstacle, z force-controlled) ...")
             else:

@@ -207,8 +207,9 @@ class HybridSupervisorNode(Node):
 
     def _hold(self) -> None:
         """Wall clock: while steps are refused or stopped (stale inputs, a refused reference), republish the held x_r
-        every HOLD_PERIOD so the robot stays where it is (the PIDs stop commanding a stale reference, and the arms
-        would sink unpowered). A late x_d alone is no reason: the PIDs extrapolate the last reference meanwhile.
+        every HOLD_PERIOD so the robot stays where it is (the PIDs keep tracking it, rather than holding wherever their
+        reference timeout finds the arms). A late x_d alone is no reason: the PIDs extrapolate the last reference
+        meanwhile.
         """
         held = self.runtime.held_reference()
         now = now_seconds(self)
