@@ -205,3 +205,13 @@ def test_a_timed_out_reference_holds_the_angle_measured_then():
     assert above < ctrl.step(0.22, 0.51, 0.22)
     ctrl.set_reference(0.6, 0.0, 0.23, 0.23)
     assert ctrl.step(0.235, 0.52, 0.235) > 0 and ctrl.status == "tracking"
+
+
+def test_without_hold_on_timeout_a_timed_out_reference_stops_the_commands():
+    from hexa_control.motor_controller import MotorController
+
+    ctrl = MotorController.from_values({"motor_index": 1, "reference_timeout": 0.1, "hold_on_timeout": False},
+                                       load_motors())
+    ctrl.set_reference(0.5, 0.0, 0.0, 0.0)
+    assert ctrl.step(0.005, 0.5, 0.005) is not None
+    assert ctrl.step(0.2, 0.52, 0.2) is None and "not commanding" in ctrl.status

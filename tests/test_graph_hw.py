@@ -358,3 +358,39 @@ def test_sysid_through_the_bridge_finds_the_emulated_motors(tmp_path, emulators)
     for motor, (a, _, c) in fitted.items():
         model = truth[motor - 1].model
         assert abs(a / model.a - 1) <= 0.05 and abs(c / model.c - 1) <= 0.05, (motor, a, c, model)
+
+
+def test_force_control_through_a_noisy_link_presses_as_through_a_clean_one(tmp_path, emulators):
+    """The first touch of the contact experiment (B_d = K_d = 1 N/mm, z force-controlled) through a clean link and
+    through one with a bit error rate of 1e-4 both ways (4.4 % of the FeedbackFt frames and 1.9 % of the Commands
+    lost): the plate stays on the obstacle through the dwell, and the mean force over its middle second is within
+    20 % of the clean link's (measured: 9.50 / 8.57 N and 9.33 / 9.27 N in two runs).
+    """
+    setup = hw_setup(ContactSetup())
+    params = contact_parameters(setup, z_impedance(HexaKinematics(), 1000.0, 1000.0), IlcParams(law="normalised"), 1)
+    dwell = setup.trial.start_delay + setup.trial.segment   # [s] from the first x_d
+    pressed, errors = {}, {}
+    for case, faults in (("clean", ()), ("bit errors", ("--bit-error-rate", "1e-4", "--seed", "3"))):
+        emulator = emulators(tmp_path / case.replace(" ", "_"), *faults, *emulator_arguments(setup))
+        probe = Probe({names.FT_WRENCH: WrenchStamped, names.DIAGNOSTICS: DiagnosticArray,
+                       names.POSE_DESIRED: PoseStamped})
+        launcher = start(hw_contact_graph(tmp_path / f"hw_{case[0]}", emulator.link, params))
+        try:
+            assert probe.wait_for(names.POSE_DESIRED, 1, timeout=40), "\n".join(launcher.lines[-30:])
+            origin = stamp_to_seconds(probe.take(names.POSE_DESIRED)[0][1].header.stamp)
+            time.sleep(max(0.0, origin + setup.trial.start(0) - 1.0 - time.time()))
+            assert call_trigger(probe, "/hexa_supervisor/zero_ft_sensor").success
+            time.sleep(max(0.0, origin + dwell + 1.6 - time.time()))
+            readings = [(stamp_to_seconds(m.header.stamp), m.wrench.force.z) for _, m in probe.take(names.FT_WRENCH)]
+            values = bridge_values(probe)
+        finally:
+            codes = launcher.stop()
+            probe.close()
+        assert_clean_exit(launcher, codes)
+        middle = [f for t, f in readings if origin + dwell + 0.5 <= t < origin + dwell + 1.5]
+        assert len(middle) > 50, len(middle)   # 100 Hz, some lost to the errors
+        pressed[case], errors[case] = float(np.mean(middle)), int(values[-1]["crc_errors"])
+        assert min(middle) > 0.5, (case, min(middle))   # in contact throughout
+    print(f"the first touch's dwell: mean F_z {pressed} N; CRC errors {errors}")
+    assert errors["bit errors"] > 0 and errors["clean"] == 0
+    assert abs(pressed["bit errors"] / pressed["clean"] - 1.0) <= 0.2, pressed

@@ -113,8 +113,11 @@ def test_contact_with_an_unknown_surface_and_reset(tmp_path, observer):
     contact force the ground truth reports; the reset service brings the robot home.
     """
     kin = HexaKinematics()
+    # the PIDs stop commanding when the pose reference goes stale (hold_on_timeout false): the reset's home pose is
+    # then the plant's, not pulled back toward where the press left the arms
+    stop = {f"motor_{i}_pid": {"hold_on_timeout": False} for i in range(1, 7)}
     graph = sim_graph(tmp_path, drop=("hexa_trajectory", "hexa_supervisor"), backend="pybullet",
-                      hexa_plant={"environment": "flat", "surface_height": -0.337, "ft_noise_scale": 0.0})
+                      hexa_plant={"environment": "flat", "surface_height": -0.337, "ft_noise_scale": 0.0}, **stop)
     launcher = start(graph)
     pub = observer.node.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
     try:

@@ -8,8 +8,9 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
 * **rate gate**: at most one new command per 1/rate_hz of measurement time (20 % margin for stamp jitter); in
   between, the last command holds;
 * **reference timeout**: when the reference was received more than ``reference_timeout`` ago (its publisher died,
-  or the network to it did), the loop holds the angle measured at that moment, as it holds at start: unpowered,
-  the arms would sink. A fresh reference takes over again;
+  or the network to it did), the loop holds the angle measured at that moment (``hold_on_timeout``), as it holds
+  at start: unpowered, the arms would sink. Without it, no command (the plant's or bridge's command timeout then
+  applies 0 V). A fresh reference takes over again;
 * **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
   velocity (at most ``reference_timeout`` ahead);
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
@@ -38,6 +39,9 @@ TIMED_OUT = "reference timed out: holding the angle it had then"
 class MotorSelection:
     motor_index: int = spec(1, "which motor this node controls (1..6)", low=1, high=6, read_only=True)
     hold_at_start: bool = spec(True, "before the first reference, hold the first measured angle", read_only=True)
+    hold_on_timeout: bool = spec(True, "when the reference times out, hold the angle measured then (false: stop "
+                                       "commanding; the plant's or bridge's command timeout then gives 0 V)",
+                                 read_only=True)
     publish_state: bool = spec(False, "publish ~/state after each command (stamp of the measurement used, "
                                       "position = reference [rad], velocity = its rate, effort = command [V])",
                                read_only=True)
@@ -56,9 +60,10 @@ class Reference:
 class MotorController:
     """``set_reference`` on each reference, ``step`` on each measurement; ``status`` says what it does."""
 
-    def __init__(self, pid: PidParams, loop: LoopParams, hold_at_start: bool = True) -> None:
+    def __init__(self, pid: PidParams, loop: LoopParams, hold_at_start: bool = True,
+                 hold_on_timeout: bool = True) -> None:
         self.loop = PositionLoop(pid, loop)
-        self.hold_at_start = hold_at_start
+        self.hold_at_start, self.hold_on_timeout = hold_at_start, hold_on_timeout
         self.reference: Reference | None = None
         self.command = 0.0                        # the last command [V]
         self.commanded_at: float | None = None    # when it was computed [s, node clock]
@@ -86,14 +91,15 @@ class MotorController:
         """The controller a motor PID node builds from its parameter ``values`` (a graph's params file entry)."""
         selection = from_values(MotorSelection, values)
         return cls(from_values(PidParams, values, cls.pid_defaults(motors, selection.motor_index)),
-                   from_values(LoopParams, values, cls.loop_defaults(motors)), selection.hold_at_start)
+                   from_values(LoopParams, values, cls.loop_defaults(motors)), selection.hold_at_start,
+                   selection.hold_on_timeout)
 
     def set_reference(self, position: float, velocity: float, stamp: float, now: float) -> None:
         self.reference = Reference(position, velocity, stamp, now)
 
     def step(self, t: float, measurement: float, now: float) -> float | None:
         """The voltage [V] to command for the measured angle [rad] stamped ``t``, or None: do not command (no
-        reference yet and no hold at start).
+        reference yet and no hold at start, or the reference timed out and no hold on timeout).
         """
         reference = self.reference
         if reference is None:
@@ -109,6 +115,10 @@ class MotorController:
         if prev is not None and t - prev < 0.8 / params.rate_hz:
             return self.command
         timed_out = now - reference.received > params.reference_timeout
+        if timed_out and not self.hold_on_timeout:
+            self.status = "reference timed out: not commanding"
+            self._last_time = None
+            return None
         if timed_out:
             if self._held is None:
                 self._held = measurement

@@ -40,7 +40,7 @@ class MotorPidNode(Node):
                       on_change=lambda p: self.core.loop.set_params(pid=p)).value
         loop = declare(self, LoopParams, MotorController.loop_defaults(motors),
                        on_change=lambda p: self.core.loop.set_params(loop=p)).value
-        self.core = MotorController(pid, loop, selection.hold_at_start)
+        self.core = MotorController(pid, loop, selection.hold_at_start, selection.hold_on_timeout)
         self._sync = StampSync(("measurement", "reference"))
         self._answer = LastAnswer()
         self._dropped = 0
