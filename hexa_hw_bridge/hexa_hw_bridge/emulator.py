@@ -183,7 +183,7 @@ class Emulator:
 
     def __init__(self, params: EmulatorParams) -> None:
         self.params = params
-        plant = params.plant.make_plant(load_motors())   # at the home pose, one control period at 0 V
+        plant = params.plant.make_plant(load_motors())   # at the home pose, after 1 ms at 0 V
         now = time.monotonic()
         self.board = Board(params.board, plant, now)
         self.faults_in = LinkFaults(params.bit_error_rate, params.drop_rate, params.seed)
@@ -252,11 +252,9 @@ class Emulator:
         # from its arrival on), and runs on to now; each frame it sends goes on the wire from when it queued it
         data = self._up.arrived(now)
         arrival = min(self._up.last_arrival, now) if data else now
-        for queued, frame in self.board.tick_frames(arrival):
-            self._down.send(self.faults_out.apply(frame), now, since=queued)
-        self._down.send(self.faults_out.apply(self.board.receive(data, arrival)), now, since=arrival)
-        for queued, frame in self.board.tick_frames(now):
-            self._down.send(self.faults_out.apply(frame), now, since=queued)
+        self._transmit(self.board.tick_frames(arrival), now)
+        self._transmit([(arrival, self.board.receive(data, arrival))], now)
+        self._transmit(self.board.tick_frames(now), now)
         out = self._unwritten + self._down.arrived(now)
         if out:
             try:
@@ -267,12 +265,20 @@ class Emulator:
             self._unwritten = out[written:][-4096:]
             self.lost_bytes += max(0, len(out) - written - 4096)
 
+    def _transmit(self, frames: list[tuple[float, bytes]], now: float) -> None:
+        """The board's (queued at [s], bytes) onto the wire toward the host, through the injected faults."""
+        for queued, frame in frames:
+            self._down.send(self.faults_out.apply(frame), now, since=queued)
+
     def _watch_estops(self, now: float, report) -> None:
         """With the robot: the true contact force and the voltages after each e-stop, reported ESTOP_WATCH later."""
         board = self.board
         if not board.has_ft:
             return
-        force = float(np.linalg.norm(board.plant.contact_force())) if self._watch or board.estops else 0.0
+        watching = len(self._watch) < len(board.estops) or any(not w.reported for w in self._watch)
+        if not watching:
+            return
+        force = float(np.linalg.norm(board.plant.contact_force()))
         while len(self._watch) < len(board.estops):
             self._watch.append(_EstopWatch(board.estops[len(self._watch)], force, force))
         for w in self._watch:

@@ -104,6 +104,7 @@ class LinkSupervisor:
         self.active = False        # the caller's lifecycle state is active
         self._last_enable = -math.inf
         self._next_attempt = 0.0
+        self._last_now = 0.0   # the latest time a caller gave [s]: when a send without one found the port lost
         self._backoff = BACKOFF_START
         self._last_feedback: float | None = None
         self._last_ft: float | None = None
@@ -150,17 +151,17 @@ class LinkSupervisor:
             self.link.send(message)
             return True
         except LinkLost as err:
-            self.lost(err, None)
+            self.lost(err, self._last_now)
             return False
 
-    def lost(self, err: Exception, now: float | None) -> None:
-        """The port failed: close it and schedule a reconnection (``now``: when; None: at once)."""
+    def lost(self, err: Exception, now: float) -> None:
+        """The port failed at ``now`` [s]: close it and try again after the backoff."""
         if self.link is None:
             return   # closed here on purpose (cleanup, shutdown) while the I/O thread used it
         self.disconnect(f"port lost: {err}; reconnecting")
         self.level = "error"
         self.outputs.log("error", self.message)
-        self._next_attempt = (now if now is not None else -math.inf) + self._backoff
+        self._next_attempt = now + self._backoff
 
     def reconnect_due(self, now: float) -> bool:
         """No link while one is wanted, and the backoff has passed."""
@@ -207,6 +208,7 @@ class LinkSupervisor:
     def command(self, index: int, voltage: float, now: float) -> None:
         """Motor ``index``'s (0-5) new voltage [V]."""
         with self.lock:
+            self._last_now = now
             self._commands[index] = (voltage, now)
             if not self._updated:
                 self._batch_started = now
@@ -258,6 +260,7 @@ class LinkSupervisor:
 
     def handle(self, messages: list, now: float) -> None:
         """The messages read at ``now``, then what is due (a batch or keepalive Command, the silence checks)."""
+        self._last_now = now
         for message in messages:
             if isinstance(message, p.Feedback):
                 self._on_faults(message.faults, now)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import math
 import sys
 import time
 from dataclasses import replace
@@ -167,7 +168,7 @@ def _run_slope(args: argparse.Namespace) -> int:
         runs["through the hw graph"] = slope_figures(run, setup.trial)
     print(f"slope: B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, f_d {force} N")
     for where, s in runs.items():
-        share = "n/a (no ground truth)" if s.contact_share != s.contact_share else f"{100 * s.contact_share:.0f} %"
+        share = "n/a (no ground truth)" if math.isnan(s.contact_share) else f"{100 * s.contact_share:.0f} %"
         print(f"  {where}, sliding: max |F| {s.max_force:.3f} N (paper {PAPER_SLOPE['max_force']}), max |T| "
               f"{s.max_torque:.4f} N m (paper {PAPER_SLOPE['max_torque']}), in contact {share}, RMS error x "
               f"{s.rms_error[0] * 1e3:.2f} mm, y {s.rms_error[1] * 1e3:.2f} mm; touch peak {s.touch_force:.2f} N")

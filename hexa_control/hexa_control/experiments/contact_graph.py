@@ -27,6 +27,7 @@ from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.cli.launch import Launcher
+from hexa_msgs_py.convert import stamp_to_seconds
 from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.probe import Probe, call_trigger
 from hexa_sim.plant_params import PlantParams
@@ -88,17 +89,19 @@ def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, nod
             node_log(f"[emulator] {line}")
 
 
-def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> None:
-    """Tare the F/T sensor through the supervisor ``tare_at`` [s] after the first x_d's stamp."""
+def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> float:
+    """Tare the F/T sensor through the supervisor ``tare_at`` [s] after the first x_d's stamp; returns that stamp
+    [s], the trials' origin.
+    """
     if not probe.wait_for(names.POSE_DESIRED, 1, timeout=timeout):
         raise RuntimeError(f"the trajectory did not start within {timeout} s")
-    first = probe.take(names.POSE_DESIRED)[0][1].header.stamp
-    delay = first.sec + first.nanosec * 1e-9 + tare_at - time.time()
-    time.sleep(max(0.0, delay))
+    origin = stamp_to_seconds(probe.take(names.POSE_DESIRED)[0][1].header.stamp)
+    time.sleep(max(0.0, origin + tare_at - time.time()))
     answer = call_trigger(probe, "/hexa_supervisor/zero_ft_sensor")
     if not answer.success:
         raise RuntimeError(f"the tare failed: {answer.message}")
     echo(f"tare: {answer.message}")
+    return origin
 
 
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
@@ -125,8 +128,8 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
             if target == "hw":
                 faults = ("--bit-error-rate", str(bit_error_rate)) if bit_error_rate else ()
                 graph, tare_at = stack.enter_context(_hardware(Path(tmp), setup, params, baud, node_log, faults))
-                echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud; flat "
-                     f"obstacle, z force-controlled) ...")
+                echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud; "
+                     f"{setup.environment.kind} obstacle, z force-controlled) ...")
             else:
                 graph, tare_at = experiment_graph(Path(tmp), params), None
                 echo("launching the lockstep sim graph with the hybrid supervisor (flat obstacle, z force-controlled) "
@@ -183,9 +186,7 @@ def run_hw_trial(bag: Path, setup: ContactSetup, impedance: ImpedanceParams, ech
         with tempfile.TemporaryDirectory() as tmp, _hardware(Path(tmp), setup, params, baud, node_log) as (graph, tare):
             echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud) ...")
             with Launcher(graph, echo=node_log), BagRecorder(bag, BAG_TOPICS):
-                _tare_before_trials(probe, tare, timeout, echo)
-                first = probe.take(names.POSE_DESIRED)[0][1].header.stamp
-                origin = first.sec + first.nanosec * 1e-9
+                origin = _tare_before_trials(probe, tare, timeout, echo)
                 time.sleep(max(0.0, origin + setup.trial.start(0) + setup.trial.duration + 0.5 - time.time()))
     finally:
         probe.close()
