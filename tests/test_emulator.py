@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import os
+import select
+import time
 
 import numpy as np
 import pytest
@@ -82,7 +84,12 @@ def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
         boot = emulator.board.boot
         emulator.step(boot + 0.0001)
         emulator.step(boot + 0.0125)
-        frames = [m for _, m in p.Decoder().feed(os.read(host, 4096)) if isinstance(m, p.Feedback)]
+        # the kernel hands the master's bytes to the slave asynchronously: wait for what was written (2 s at most)
+        decoder, frames = p.Decoder(), []
+        deadline = time.monotonic() + 2.0
+        while time.monotonic() < deadline and len(frames) < 2:
+            if select.select([host], [], [], 0.05)[0]:
+                frames += [m for _, m in decoder.feed(os.read(host, 4096)) if isinstance(m, p.Feedback)]
     finally:
         os.close(host)
         emulator.link.close()
