@@ -253,6 +253,7 @@ def test_the_ft_sensor_through_the_link(tmp_path, emulators):
         values = bridge_values(probe)
     finally:
         codes = launcher.stop()
+        probe.close()   # its executor thread alive at exit aborts the interpreter
     assert_clean_exit(launcher, codes)
     print(f"F/T through the link: {len(got)} readings in 3 s, stamps {np.diff(stamps).min() * 1e3:.2f}-"
           f"{np.diff(stamps).max() * 1e3:.2f} ms apart; F_z {untared:.3f} N, after the tare {tared:.3f} N; "
@@ -313,6 +314,7 @@ def test_in_contact_a_silent_ft_sensor_holds_and_an_estop_leaves_the_plate_on_th
         assert wait_until(lambda: any(line.startswith("estop:") for _, line in emulator.lines), 10.0)
     finally:
         codes = launcher.stop()
+        probe.close()   # its executor thread alive at exit aborts the interpreter
     assert_clean_exit(launcher, codes)
     line = next(line for _, line in emulator.lines if line.startswith("estop:"))
     print(f"pressing {np.mean(pressing):.2f} N; F/T off: {len(held)} held references, last reading "
