@@ -69,7 +69,8 @@ def _finite(values: Sequence[float], what: str, entries: str | None = None) -> n
     arr = np.asarray(values, dtype=float)
     if entries is not None and arr.shape != (entries.count(",") + 1,):
         raise MessageError(f"{what} must have the entries [{entries}], got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    # math.isfinite per entry: a node's messages hold a handful of values, where numpy's reductions cost more
+    if not all(map(math.isfinite, arr.tolist())):
         raise MessageError(f"{what} holds a non-finite value: {arr.tolist()}")
     return arr
 

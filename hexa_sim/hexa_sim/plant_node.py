@@ -219,17 +219,20 @@ class PlantNode(Node):
         if self.lockstep or self._tick % self._wrench_every == 0:   # lockstep: every tick
             if self._multibody:
                 self._publish_sensor_and_truth(stamp)
-            # the voltages held over the period that ended at this stamp
-            self._send(self._pub_applied, JointState(header=Header(stamp=stamp), name=list(names.JOINT_NAMES),
-                                                     effort=self._applied.tolist()))
+            if self._pub_applied.get_subscription_count():   # the voltages held over the period that ended here
+                self._send(self._pub_applied, JointState(header=Header(stamp=stamp), name=list(names.JOINT_NAMES),
+                                                         effort=self._applied.tolist()))
         if not self.lockstep:
             self._tick += 1
 
     def _publish_sensor_and_truth(self, stamp) -> None:
         plant = self.plant
         self._send(self._pub_wrench, wrench_to_msg(plant.ft_reading(), stamp, plant.ft.frame_id))
-        self._send(self._pub_true_pose, pose_to_msg(plant.plate_pose(), stamp))
-        self._send(self._pub_true_force, vector_to_msg(plant.contact_force(), stamp))
+        # the ground truth is for evaluation: built and sent only while someone subscribes
+        if self._pub_true_pose.get_subscription_count():
+            self._send(self._pub_true_pose, pose_to_msg(plant.plate_pose(), stamp))
+        if self._pub_true_force.get_subscription_count():
+            self._send(self._pub_true_force, vector_to_msg(plant.contact_force(), stamp))
 
     def _on_zero_ft(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         if self._broken is not None:
