@@ -261,3 +261,17 @@ def test_render_shows_the_robot():
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20, "more than a background"
     with HexaPlant() as p, pytest.raises(RuntimeError, match="visual=True"):
         p.render()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("motors", ["one", "all"])
+@pytest.mark.parametrize("period", [1, 5, 50, 500], ids=lambda n: f"every {n} ms")
+def test_bang_bang_voltages_keep_the_mechanism_closed(plant, motors, period):
+    """+-12 V alternating every ``period`` physics steps (1 ms each) for 10 s, on motor 1 or on all six (in
+    phase, the hardest on the chains): in-rating inputs break no real robot, so the plant keeps its chains closed.
+    """
+    plant.reset()
+    mask = np.array([1.0, 0, 0, 0, 0, 0]) if motors == "one" else np.ones(6)
+    for k in range(10_000 // period):
+        plant.step(12.0 * (-1) ** k * mask, period)
+    assert plant.max_closure_error < plant.config.closure_limit, plant.max_closure_error

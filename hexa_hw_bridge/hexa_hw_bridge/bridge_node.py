@@ -11,8 +11,9 @@ port appears. A missing reading is never published as a zero: /joint_states (or 
 /diagnostics says the board (or the F/T sensor) is silent. /diagnostics also carries the link quality (frames/s,
 CRC errors, sequence gaps, round-trip time), the board's state and fault flags. Each Command frame sent is
 published on names.BRIDGE_VOLTAGE (JointState effort [V], stamped when sent), as the plant publishes what it
-applied. Services: ~/estop, ~/estop_reset and ~/zero_ft_sensor (the board tares its F/T sensor, "SET ZERO POINT";
-the answer carries the offset removed; the call waits for the board's answer, at most TARE_WAIT).
+applied. Each command topic has one owner (hexa_msgs_py.ownership): a second publisher latches 0 V on every motor
+until ~/release_commands. Services: ~/estop, ~/estop_reset and ~/zero_ft_sensor (the board tares its F/T sensor,
+"SET ZERO POINT"; the answer carries the offset removed; the call waits for the board's answer, at most TARE_WAIT).
 
 Threads: the serial port is served by a thread of its own that sleeps in select() until bytes arrive or a deadline
 (batch window, keepalive, silence) is due, so a Feedback is published as soon as it is read and the executor
@@ -33,6 +34,7 @@ from std_srvs.srv import Trigger
 
 from hexa_description import load_motors
 from hexa_msgs_py import names, qos
+from hexa_msgs_py.commands import CommandSubscriptions
 from hexa_msgs_py.convert import MessageError, joints_to_msg, msg_to_command, seconds_to_stamp, wrench_to_msg
 from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
@@ -60,9 +62,7 @@ class BridgeNode(LifecycleNode):
         self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         self._pub_voltage = self.create_publisher(JointState, names.BRIDGE_VOLTAGE, qos.STATE_QOS)
-        for i in range(1, 7):
-            self.create_subscription(JointState, names.motor_command(i), lambda m, k=i - 1: self._on_command(k, m),
-                                     qos.COMMAND_QOS)
+        self.commands = CommandSubscriptions(self, self._on_command)
         self.create_service(Trigger, "~/estop", self._estop)
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)
         self.create_service(Trigger, names.BRIDGE_ZERO_FT_SERVICE, self._zero_ft)
@@ -150,11 +150,13 @@ class BridgeNode(LifecycleNode):
     # --- the loop -----------------------------------------------------------------------------------------
     def _on_command(self, index: int, msg: JointState) -> None:
         try:
-            voltage = msg_to_command(msg, names.JOINT_NAMES[index])
-        except MessageError:
+            voltage = msg_to_command(msg, names.JOINT_NAMES[index], self.link.voltage_limit)
+        except MessageError as err:
             self.link.dropped += 1
+            self.get_logger().warning(f"dropped a motor command: {err}", throttle_duration_sec=1.0)
             return
-        self.link.command(index, voltage, now_seconds(self))
+        # a command conflict (hexa_msgs_py.ownership): every motor gets 0 V, latched until ~/release_commands
+        self.link.command(index, voltage if self.commands.owned(index) else 0.0, now_seconds(self))
 
     def _supervise(self) -> None:
         """Without a link: configure and activate (autostart), or reconnect after a loss, with backoff."""
@@ -203,6 +205,9 @@ class BridgeNode(LifecycleNode):
     def _publish_diagnostics(self) -> None:
         level, message, values = self.link.diagnostics(now_seconds(self))
         values["realtime"] = self._realtime
+        if self.commands.ownership.conflict:
+            level, message = "error", f"command conflict: {self.commands.ownership.conflict}"
+            values["refused_commands"] = self.commands.ownership.refused
         self._pub_diag.publish(diagnostic_array(self, LEVELS[level], message, values))
 
 

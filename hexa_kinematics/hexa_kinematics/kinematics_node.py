@@ -16,7 +16,9 @@ from sensor_msgs.msg import JointState
 
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import (
+    JOINT_READING_MARGIN,
     MessageError,
+    check_stamp,
     joints_to_msg,
     msg_to_joints,
     msg_to_pose,
@@ -25,7 +27,7 @@ from hexa_msgs_py.convert import (
     stamp_to_seconds,
 )
 from hexa_msgs_py.lockstep import LastAnswer
-from hexa_msgs_py.node import OK, WARN, declare_clock, diagnostic_array, run
+from hexa_msgs_py.node import OK, WARN, Drops, declare_clock, diagnostic_array, now_seconds, run
 
 from .errors import ForwardKinematicsError
 from .kinematics_step import KinematicsStep
@@ -36,9 +38,11 @@ __all__ = ["KinematicsNode", "main"]
 class KinematicsNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_kinematics", **kwargs)
-        declare_clock(self)
+        self.lockstep = declare_clock(self)
         self.core = KinematicsStep()
-        self._dropped = 0
+        self._drops = Drops(self)
+        low, high = self.core.kin.geometry.limits.arm_angle   # the arms' mechanical stops
+        self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN)
         self._ik_answer, self._fk_answer = LastAnswer(), LastAnswer()
         self._pub_ref = self.create_publisher(JointState, names.JOINT_REFERENCE, qos.STATE_QOS)
         self._pub_pose = self.create_publisher(PoseStamped, names.PLATE_POSE, qos.STATE_QOS)
@@ -47,9 +51,10 @@ class KinematicsNode(Node):
         self.create_subscription(JointState, names.JOINT_STATES, self._on_joint_states, qos.STATE_QOS)
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _drop(self, what: str, err: MessageError) -> None:
-        self._dropped += 1
-        self.get_logger().warn(f"dropped {what}: {err}", throttle_duration_sec=1.0)
+    def _check_stamp(self, msg) -> None:
+        """Clock wall: MessageError for a stamp far from now (in lockstep the stamps are the ticks)."""
+        if not self.lockstep:
+            check_stamp(msg.header.stamp, now_seconds(self))
 
     def _on_reference(self, msg: PoseStamped) -> None:
         stamp = stamp_to_ns(msg.header.stamp)
@@ -58,8 +63,9 @@ class KinematicsNode(Node):
             return
         try:
             pose = msg_to_pose(msg)
+            self._check_stamp(msg)
         except MessageError as err:
-            return self._drop("pose reference", err)
+            return self._drops("pose reference", err)
         ref = self.core.reference(pose, stamp_to_seconds(msg.header.stamp))
         if ref is None or ref.refusal:
             self.get_logger().warn(f"refused reference, holding the last valid one: {self.core.last_refusal}",
@@ -76,9 +82,10 @@ class KinematicsNode(Node):
             self._pub_pose.publish(*repeat)
             return
         try:
-            theta, _ = msg_to_joints(msg)
+            theta, _ = msg_to_joints(msg, low=self._range[0], high=self._range[1])
+            self._check_stamp(msg)
         except MessageError as err:
-            return self._drop("joint state", err)
+            return self._drops("joint state", err)
         try:
             pose = self.core.current(theta)
         except ForwardKinematicsError as err:
@@ -92,7 +99,7 @@ class KinematicsNode(Node):
         # WARN while the last reference was refused; the counters keep the history
         refusal = self.core.last_refusal
         self._pub_diag.publish(diagnostic_array(self, WARN if refusal else OK, refusal or "running",
-                                                self.core.counts | {"dropped_messages": self._dropped}))
+                                                self.core.counts | self._drops.values()))
 
 
 def main(args: list[str] | None = None) -> None:

@@ -1,5 +1,10 @@
 """numpy <-> message conversions, with validation: a malformed or non-finite message raises MessageError.
 
+What a subscriber receives may come from any process on the DDS domain, so every ``msg_to_*`` refuses, besides
+malformed and non-finite messages, a frame id other than the one the topic carries, joint names outside the
+robot's, and (given the bounds) values beyond what the sensor or motor can produce; :func:`check_stamp` refuses a
+stamp far from the receiver's clock.
+
 Poses are [x, y, z, alpha, beta, gamma] (m, rad) with R = Rz(alpha) Ry(beta) Rx(gamma), the paper's eq. (1);
 in messages they are a position and a unit quaternion.
 """
@@ -18,11 +23,40 @@ from .names import BASE_FRAME, FT_FRAME, JOINT_NAMES
 __all__ = ["MessageError", "pose_fields", "fields_to_pose", "wire_pose", "pose_to_msg", "msg_to_pose",
            "joints_to_msg", "msg_to_joints", "wrench_to_msg", "msg_to_wrench", "vector_to_msg", "msg_to_vector",
            "euler_to_quaternion", "quaternion_to_euler", "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns",
-           "ns_to_stamp", "command_to_msg", "msg_to_command"]
+           "ns_to_stamp", "command_to_msg", "msg_to_command", "check_stamp", "STAMP_TOLERANCE",
+           "JOINT_READING_MARGIN"]
+
+#: [s] how far a message's stamp may be from the receiving node's clock (the hosts' clocks must agree better)
+STAMP_TOLERANCE = 1.0
+#: [rad] how far past the arm's mechanical stops an encoder reading may lie (backlash, compliance, the count): OUR
+#: CHOICE, a tenth of a radian, some 16 encoder counts
+JOINT_READING_MARGIN = 0.1
+_KNOWN_JOINTS = frozenset(JOINT_NAMES)
 
 
 class MessageError(ValueError):
-    """A message cannot be converted: wrong names or sizes, a non-finite value, a zero quaternion."""
+    """A message cannot be converted: wrong names, sizes or frame, a non-finite or out-of-range value, a zero
+    quaternion, a stamp far from the receiver's clock.
+    """
+
+
+def check_stamp(stamp: Time, now: float, tolerance: float = STAMP_TOLERANCE) -> float:
+    """The stamp [s]; MessageError when it is more than ``tolerance`` [s] from ``now`` (the node's clock [s])."""
+    t = stamp_to_seconds(stamp)
+    if not abs(t - now) <= tolerance:
+        raise MessageError(f"stamp {t:.3f} s is {t - now:+.3f} s from this node's clock (allowed +-{tolerance} s)")
+    return t
+
+
+def _frame(header, frame_id: str, what: str) -> None:
+    if header.frame_id != frame_id:
+        raise MessageError(f"{what} must be in frame {frame_id!r}, got {header.frame_id!r}")
+
+
+def _bounded(arr: np.ndarray, what: str, low, high) -> np.ndarray:
+    if np.any(arr < low) or np.any(arr > high):
+        raise MessageError(f"{what} {np.round(arr, 6).tolist()} outside [{low}, {high}]")
+    return arr
 
 
 def seconds_to_stamp(t: float) -> Time:
@@ -109,8 +143,11 @@ def pose_to_msg(pose, stamp: Time, frame_id: str = BASE_FRAME) -> PoseStamped:
     return msg
 
 
-def msg_to_pose(msg: PoseStamped) -> np.ndarray:
-    """[x, y, z, alpha, beta, gamma]; the quaternion is normalised, and must not be near zero."""
+def msg_to_pose(msg: PoseStamped, frame_id: str = BASE_FRAME) -> np.ndarray:
+    """[x, y, z, alpha, beta, gamma] of a pose in ``frame_id``; the quaternion is normalised, and must not be near
+    zero.
+    """
+    _frame(msg.header, frame_id, "pose")
     pos, ori = msg.pose.position, msg.pose.orientation
     return fields_to_pose([pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w])
 
@@ -125,15 +162,20 @@ def joints_to_msg(position, stamp: Time, velocity=None, names: Sequence[str] = J
     return msg
 
 
-def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES) -> tuple[np.ndarray, np.ndarray | None]:
-    """(position, velocity or None) ordered as ``names``; every name must be present, values finite."""
+def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES, low: float = -math.inf,
+                  high: float = math.inf) -> tuple[np.ndarray, np.ndarray | None]:
+    """(position, velocity or None) ordered as ``names``; every name must be present, once, and a joint of the
+    robot; values finite, positions in [``low``, ``high``] [rad].
+    """
     index = {n: k for k, n in enumerate(msg.name)}
+    if len(index) != len(msg.name) or not _KNOWN_JOINTS.issuperset(index):
+        raise MessageError(f"joint state names must be distinct joints of {list(JOINT_NAMES)}, got {list(msg.name)}")
     missing = [n for n in names if n not in index]
     if missing:
         raise MessageError(f"joint state lacks {missing} (has {list(msg.name)})")
     if len(msg.position) != len(msg.name):
         raise MessageError(f"joint state has {len(msg.name)} names but {len(msg.position)} positions")
-    pos = _finite([msg.position[index[n]] for n in names], "joint position")
+    pos = _bounded(_finite([msg.position[index[n]] for n in names], "joint position"), "joint position", low, high)
     vel = None
     if len(msg.velocity) == len(msg.name):
         vel = _finite([msg.velocity[index[n]] for n in names], "joint velocity")
@@ -153,14 +195,14 @@ def command_to_msg(joint: str, voltage: float, stamp: Time) -> JointState:
     return msg
 
 
-def msg_to_command(msg: JointState, joint: str) -> float:
+def msg_to_command(msg: JointState, joint: str, limit: float = math.inf) -> float:
     """The voltage [V] a command message gives ``joint``; MessageError when it names another joint, has no single
-    effort or a non-finite one.
+    effort, a non-finite one or one beyond +-``limit`` [V].
     """
     if list(msg.name) != [joint] or len(msg.effort) != 1:
         raise MessageError(f"a command for {joint} names exactly [{joint!r}] with one effort [V], got names "
                            f"{list(msg.name)} and {len(msg.effort)} efforts")
-    return float(_finite(msg.effort, "motor command")[0])
+    return float(_bounded(_finite(msg.effort, "motor command"), "motor command [V]", -limit, limit)[0])
 
 
 def wrench_to_msg(wrench, stamp: Time, frame_id: str = FT_FRAME) -> WrenchStamped:
@@ -173,9 +215,14 @@ def wrench_to_msg(wrench, stamp: Time, frame_id: str = FT_FRAME) -> WrenchStampe
     return msg
 
 
-def msg_to_wrench(msg: WrenchStamped) -> np.ndarray:
+def msg_to_wrench(msg: WrenchStamped, frame_id: str = FT_FRAME, limit=math.inf) -> np.ndarray:
+    """[Fx, Fy, Fz, Tx, Ty, Tz] (N, N m) of a wrench in ``frame_id``, each within +-``limit`` (a scalar or (6,): the
+    sensor's range).
+    """
+    _frame(msg.header, frame_id, "wrench")
     f, t = msg.wrench.force, msg.wrench.torque
-    return _finite([f.x, f.y, f.z, t.x, t.y, t.z], "wrench")
+    w = _finite([f.x, f.y, f.z, t.x, t.y, t.z], "wrench")
+    return _bounded(w, "wrench", -np.asarray(limit), np.asarray(limit))
 
 
 def vector_to_msg(vector, stamp: Time, frame_id: str = BASE_FRAME) -> Vector3Stamped:

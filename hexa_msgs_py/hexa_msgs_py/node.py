@@ -17,7 +17,7 @@ from .lockstep import ClockParams
 from .params import declare
 
 __all__ = ["TEARDOWN_LIMIT", "TEARDOWN_STALL", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
-           "diagnostic_array", "now_seconds", "OK", "WARN", "ERROR"]
+           "diagnostic_array", "now_seconds", "Drops", "OK", "WARN", "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 # [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr
@@ -104,6 +104,25 @@ def declare_clock(node: Node, sim_time: bool = True) -> bool:
 def now_seconds(node: Node) -> float:
     """The node's clock [s] (ROS time: wall time, or /clock with use_sim_time)."""
     return node.get_clock().now().nanoseconds * 1e-9
+
+
+class Drops:
+    """The input messages a node dropped: counted, warned about (throttled to one line a second, with the reason)
+    and reported in its diagnostics (:meth:`values`). A dropped message changes nothing else.
+    """
+
+    def __init__(self, node: Node) -> None:
+        self._node = node
+        self.count = 0
+        self.last = ""
+
+    def __call__(self, what: str, err: Exception) -> None:
+        self.count += 1
+        self.last = f"{what}: {err}"
+        self._node.get_logger().warning(f"dropped {self.last}", throttle_duration_sec=1.0)
+
+    def values(self) -> dict:
+        return {"dropped_messages": self.count, "last_dropped": self.last}
 
 
 def diagnostic_array(node: Node, level: int, message: str, values: dict) -> DiagnosticArray:

@@ -17,6 +17,10 @@ RESEND_PERIOD, for nodes that were not yet discovered).
 The pybullet backend also publishes ground truth for evaluation (names.TRUE_PLATE_POSE, TRUE_CONTACT_FORCE) and
 offers the services names.ZERO_FT_SERVICE (tare) and RESET_SERVICE (home, at rest). If the simulated mechanism
 breaks (loop-closure error over the limit) the plant stops, reports ERROR and waits for a reset.
+
+Each command topic has one owner (hexa_msgs_py.ownership): a second publisher on any of them latches 0 V on every
+motor, with an ERROR in /diagnostics, until ``~/release_commands`` (std_srvs/Trigger) finds one publisher per topic
+again.
 """
 from __future__ import annotations
 
@@ -33,6 +37,7 @@ from std_srvs.srv import Trigger
 
 from hexa_description import load_motors
 from hexa_msgs_py import names, qos
+from hexa_msgs_py.commands import CommandSubscriptions
 from hexa_msgs_py.convert import (
     MessageError,
     joints_to_msg,
@@ -44,7 +49,7 @@ from hexa_msgs_py.convert import (
     vector_to_msg,
     wrench_to_msg,
 )
-from hexa_msgs_py.node import ERROR, OK, WARN, declare_clock, diagnostic_array, now_seconds, run
+from hexa_msgs_py.node import ERROR, OK, WARN, Drops, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
 from .lockstep import CommandBarrier
@@ -75,7 +80,8 @@ class PlantNode(Node):
         self._voltage = np.zeros(6)
         self._applied = np.zeros(6)
         self._last_command = [None] * 6   # node time [s] of each motor's last accepted command (clock wall)
-        self._rejected = 0
+        self._drops = Drops(self)
+        self._voltage_limit = load_motors().rated.voltage
         self._timed_out = [True] * 6
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         if self._multibody:
@@ -90,9 +96,7 @@ class PlantNode(Node):
                                                     else qos.CLOCK_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         self._pub_applied = self.create_publisher(JointState, names.APPLIED_VOLTAGE, qos.STATE_QOS)
-        for i in range(6):
-            self.create_subscription(JointState, names.motor_command(i + 1),
-                                     lambda msg, i=i: self._on_command(i, msg), qos.COMMAND_QOS)
+        self.commands = CommandSubscriptions(self, self._on_command)
         self._wrench_every = max(1, int(round(p.publish_rate_hz / p.wrench_rate_hz)))
         self._tick = 0
         self.create_timer(1.0, self._publish_diagnostics)
@@ -130,10 +134,12 @@ class PlantNode(Node):
 
     def _on_command(self, i: int, msg: JointState) -> None:
         try:
-            voltage = msg_to_command(msg, names.JOINT_NAMES[i])
-        except MessageError:
-            self._rejected += 1  # a malformed or non-finite command is dropped, never applied as 0 V
+            voltage = msg_to_command(msg, names.JOINT_NAMES[i], self._voltage_limit)
+        except MessageError as err:
+            self._drops("motor command", err)   # dropped, never applied as 0 V
             return
+        if not self.commands.owned(i):
+            voltage = 0.0   # a command conflict: every motor at 0 V (the lockstep ticks go on with 0 V)
         if self.lockstep:
             if self._barrier.put(i, stamp_to_ns(msg.header.stamp), voltage) and self._period == 0.0:
                 self._advance()
@@ -147,7 +153,7 @@ class PlantNode(Node):
             return  # stopped until a reset; the diagnostics say why
         timeout = self.params.command_timeout
         self._timed_out = [t is None or now - t > timeout for t in self._last_command]
-        applied = np.where(self._timed_out, 0.0, self._voltage)
+        applied = np.zeros(6) if self.commands.ownership.conflict else np.where(self._timed_out, 0.0, self._voltage)
         if self._simulate(applied):
             self._publish_state(seconds_to_stamp(self.plant.time if self.params.publish_clock else now))
 
@@ -257,12 +263,16 @@ class PlantNode(Node):
         if self.lockstep and self._fault:
             level, message = ERROR, self._fault
         values = {"backend": self.params.backend, "sim_time": f"{self.plant.time:.3f}",
-                  "timed_out": ",".join(off), "rejected_commands": self._rejected,
+                  "timed_out": ",".join(off),
                   "applied_voltage": np.round(self._applied, 3).tolist()}
+        values |= self._drops.values()
         if self.lockstep:
             values["stale_commands"] = self._barrier.stale   # stamped for another tick than the open one: ignored
         if self._broken is not None:
             level, message = ERROR, f"stopped: {self._broken}"
+        if self.commands.ownership.conflict:
+            level, message = ERROR, f"command conflict: {self.commands.ownership.conflict}"
+            values["refused_commands"] = self.commands.ownership.refused
         if self._multibody:
             values["closure_error_mm"] = f"{self.plant.take_peak_closure_error() * 1e3:.4f}"  # this period's peak
             values["max_closure_error_mm"] = f"{self.plant.max_closure_error * 1e3:.4f}"  # since start or reset

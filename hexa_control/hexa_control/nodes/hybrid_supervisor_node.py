@@ -28,10 +28,12 @@ from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
 
+from hexa_description import load_ft_sensor
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import (
     MessageError,
+    check_stamp,
     msg_to_pose,
     msg_to_wrench,
     pose_to_msg,
@@ -40,7 +42,7 @@ from hexa_msgs_py.convert import (
     wrench_to_msg,
 )
 from hexa_msgs_py.lockstep import LastAnswer, StampSync
-from hexa_msgs_py.node import OK, declare_clock, diagnostic_array, now_seconds, run
+from hexa_msgs_py.node import OK, Drops, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
 from ..approach import ApproachParams
@@ -72,7 +74,10 @@ class HybridSupervisorNode(Node):
         self._impedance = imp
         self._sync = StampSync(("desired", "current", "wrench"))
         self._answer = LastAnswer()
-        self._dropped = 0
+        self._drops = Drops(self)
+        ft = load_ft_sensor()
+        # a reading beyond twice the sensor's nominal capacity is no measurement (OUR CHOICE of the margin)
+        self._ft_limit = 2.0 * np.concatenate([ft.force_range, ft.torque_range])
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
@@ -121,12 +126,18 @@ class HybridSupervisorNode(Node):
             self._projected = ""
 
     # --- inputs -------------------------------------------------------------------------------------------
+    def _check_stamp(self, msg) -> None:
+        """Clock wall: MessageError for a stamp far from now (in lockstep the stamps are the ticks)."""
+        if not self.lockstep:
+            check_stamp(msg.header.stamp, now_seconds(self))
+
     def _pose(self, msg: PoseStamped) -> np.ndarray | None:
         try:
-            return msg_to_pose(msg)
+            pose = msg_to_pose(msg)
+            self._check_stamp(msg)
+            return pose
         except MessageError as err:
-            self._dropped += 1
-            self.get_logger().warning(f"dropped a pose: {err}", throttle_duration_sec=5.0)
+            self._drops("pose", err)
             return None
 
     def _on_desired(self, msg: PoseStamped) -> None:
@@ -149,10 +160,10 @@ class HybridSupervisorNode(Node):
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         try:
-            wrench = msg_to_wrench(msg)
+            wrench = msg_to_wrench(msg, limit=self._ft_limit)
+            self._check_stamp(msg)
         except MessageError as err:
-            self._dropped += 1
-            self.get_logger().warning(f"dropped an F/T reading: {err}", throttle_duration_sec=5.0)
+            self._drops("F/T reading", err)
             return
         if self.lockstep:
             return self._arrived(msg.header.stamp, "wrench", wrench)
@@ -291,7 +302,7 @@ class HybridSupervisorNode(Node):
             "damping": np.round(st.damping, 4).tolist(), "stiffness": np.round(st.stiffness, 4).tolist(),
             "zeta": np.round(np.minimum(st.zeta, 1e12), 3).tolist(),
             "force_error": np.round(st.force_error, 4).tolist(),
-            "clipped": st.clipped, "dropped_messages": self._dropped}))
+            "clipped": st.clipped} | self._drops.values()))
 
 
 def main(args: list[str] | None = None) -> None:

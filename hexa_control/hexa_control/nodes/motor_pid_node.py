@@ -14,11 +14,19 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from hexa_description import load_motors
+from hexa_description import load_geometry, load_motors
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import MessageError, command_to_msg, msg_to_joints, stamp_to_ns, stamp_to_seconds
+from hexa_msgs_py.convert import (
+    JOINT_READING_MARGIN,
+    MessageError,
+    check_stamp,
+    command_to_msg,
+    msg_to_joints,
+    stamp_to_ns,
+    stamp_to_seconds,
+)
 from hexa_msgs_py.lockstep import LastAnswer, StampSync
-from hexa_msgs_py.node import OK, WARN, declare_clock, diagnostic_array, now_seconds, run
+from hexa_msgs_py.node import OK, WARN, Drops, declare_clock, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
 from ..motor_controller import HOLDING, MotorController, MotorSelection
@@ -43,7 +51,9 @@ class MotorPidNode(Node):
         self.core = MotorController(pid, loop, selection.hold_at_start, selection.hold_on_timeout)
         self._sync = StampSync(("measurement", "reference"))
         self._answer = LastAnswer()
-        self._dropped = 0
+        self._drops = Drops(self)
+        low, high = load_geometry().limits.arm_angle   # the arm's mechanical stops
+        self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN)
         self._pub = self.create_publisher(JointState, names.motor_command(i), qos.COMMAND_QOS)
         self._pub_state = self.create_publisher(JointState, "~/state", qos.STATE_QOS) if selection.publish_state \
             else None
@@ -52,17 +62,21 @@ class MotorPidNode(Node):
         self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, qos.STATE_QOS)
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _pick(self, msg: JointState) -> tuple[float, float] | None:
-        """(position, velocity or 0) of this node's joint; None (counted) for a message without it or malformed."""
+    def _pick(self, msg: JointState, what: str) -> tuple[float, float] | None:
+        """(position, velocity or 0) of this node's joint; None (dropped) for a message without it, malformed, out
+        of the arm's range or (clock wall) stamped far from now.
+        """
         try:
-            pos, vel = msg_to_joints(msg, (self.joint,))
-        except MessageError:
-            self._dropped += 1
+            pos, vel = msg_to_joints(msg, (self.joint,), *self._range)
+            if not self.lockstep:
+                check_stamp(msg.header.stamp, now_seconds(self))
+        except MessageError as err:
+            self._drops(what, err)
             return None
         return float(pos[0]), 0.0 if vel is None else float(vel[0])
 
     def _on_reference(self, msg: JointState) -> None:
-        picked = self._pick(msg)
+        picked = self._pick(msg, "joint reference")
         if picked is None:
             return
         if self.lockstep:
@@ -71,7 +85,7 @@ class MotorPidNode(Node):
             self.core.set_reference(*picked, stamp_to_seconds(msg.header.stamp), now_seconds(self))
 
     def _on_measurement(self, msg: JointState) -> None:
-        picked = self._pick(msg)
+        picked = self._pick(msg, "joint state")
         if picked is None:
             return
         if self.lockstep:
@@ -117,7 +131,7 @@ class MotorPidNode(Node):
             "joint": self.joint, "mode": state.mode, "phase": state.phase, "loop": state.loop,
             "settled": state.settled, "loops": state.loops, "corrections": state.corrections,
             "command_V": f"{core.command:.3f}", "integral_V": f"{core.loop.pid.integral:.3f}",
-            "kp": gains.kp, "ki": gains.ki, "kd": gains.kd, "dropped_messages": self._dropped}))
+            "kp": gains.kp, "ki": gains.ki, "kd": gains.kd} | self._drops.values()))
 
 
 def main(args: list[str] | None = None) -> None:

@@ -1,0 +1,38 @@
+"""The six /motor_<i>/command subscriptions of a node that applies them (the plant, the bridge), with their
+exclusive ownership (:mod:`hexa_msgs_py.ownership`) and its ``~/release_commands`` service (std_srvs/Trigger).
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from . import names, qos
+from .ownership import CommandOwnership
+
+__all__ = ["CommandSubscriptions"]
+
+
+class CommandSubscriptions:
+    """Calls ``on_command(index, msg)`` (index 0-5) for each command; :meth:`owned` says whether to apply it."""
+
+    def __init__(self, node: Node, on_command: Callable[[int, JointState], None]) -> None:
+        topics = [names.motor_command(i + 1) for i in range(names.N_MOTORS)]
+        self.ownership = CommandOwnership(topics)
+        self._node = node
+        self._subs = [node.create_subscription(JointState, t, lambda m, i=i: on_command(i, m), qos.COMMAND_QOS)
+                      for i, t in enumerate(topics)]
+        node.create_service(Trigger, "~/release_commands", self._release)
+
+    def owned(self, index: int) -> bool:
+        """False while a command conflict is latched (this command is then refused: apply 0 V)."""
+        return self.ownership.accept(index, self._subs[index].get_publisher_count(), self._publishers)
+
+    def _publishers(self, index: int) -> list[str]:
+        return sorted(info.node_name for info in self._node.get_publishers_info_by_topic(self.ownership.topics[index]))
+
+    def _release(self, _request, response: Trigger.Response) -> Trigger.Response:
+        response.success, response.message = self.ownership.release([s.get_publisher_count() for s in self._subs])
+        return response
