@@ -268,6 +268,9 @@ class HexaPlant:
         c.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0)
         if n > 1 and self.backlash > 0:
             c.changeDynamics(body, 1, jointLowerLimit=-self.backlash / 2, jointUpperLimit=self.backlash / 2)
+        if n > 1:   # the arm's mechanical stops, on the rotor (the arm's angle less the play)
+            low, high = geo.limits.arm_angle
+            c.changeDynamics(body, 0, jointLowerLimit=low, jointUpperLimit=high)
         constraint = None
         if self.plate is not None:
             constraint = c.createConstraint(body, n - 1, self.plate, -1, p.JOINT_POINT2POINT, [0, 0, 0],
