@@ -101,3 +101,14 @@ def test_non_finite_pose_is_rejected(kin, geometry, bad):
 def test_wrong_shape_is_rejected(kin):
     with pytest.raises(ValueError, match=r"shape \(6,\) or \(N, 6\)"):
         kin.inverse(np.zeros(5))
+
+
+@pytest.mark.parametrize("huge", [1e154, 1e200, -1e300])
+def test_huge_finite_pose_is_refused_not_nan(kin, geometry, huge):
+    """A pose whose squares overflow (a + b + c turn inf and NaN) is refused as eq. (11)'s, never answered NaN."""
+    pose = np.array(geometry.home_pose, dtype=float)
+    pose[0] = huge
+    with pytest.raises(WorkspaceError, match="eq. 11"):
+        kin.inverse(pose)
+    status = kin.inverse(pose[None], valid_mask=True)[1]
+    assert not status.any()

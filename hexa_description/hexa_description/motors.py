@@ -113,6 +113,11 @@ class Motors:
     def names(self) -> tuple[str, ...]:
         return tuple(m.name for m in self.motors)
 
+    @property
+    def top_speed(self) -> float:
+        """The largest no-load output speed at the rated voltage [rad/s]: c/a x V, the steady state of eq. (24)."""
+        return self.rated.voltage * max(m.model.c / m.model.a for m in self.motors)
+
 
 def load_motors(path: str | Path | None = None) -> Motors:
     """Read and validate the motor parameters (default: the package's ``config/motors.yaml``)."""

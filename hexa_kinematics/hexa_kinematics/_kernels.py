@@ -142,7 +142,7 @@ def ik_range(start, stop, poses, C, cl, sl, l, h, AP, axP, lim, detail, theta, s
             disc = r2 - a * a
             if detail:
                 ratio[k, i] = abs(a) / math.sqrt(r2)
-            if disc < 0.0:  # eq. (11) violated: |a| > sqrt(b^2 + c^2)
+            if not disc >= 0.0:  # eq. (11) violated: |a| > sqrt(b^2 + c^2) (or NaN: a pose too far to square)
                 st |= np.int64(1) << (4 * i)
                 theta[k, i] = math.nan
                 B[i, 0] = math.nan

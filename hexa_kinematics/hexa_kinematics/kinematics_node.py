@@ -14,9 +14,11 @@ from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from hexa_description import load_motors
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import (
     JOINT_READING_MARGIN,
+    JOINT_SPEED_MARGIN,
     MessageError,
     check_stamp,
     joints_to_msg,
@@ -43,6 +45,7 @@ class KinematicsNode(Node):
         self._drops = Drops(self)
         low, high = self.core.kin.geometry.limits.arm_angle   # the arms' mechanical stops
         self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN)
+        self._speed = JOINT_SPEED_MARGIN * load_motors().top_speed
         self._ik_answer, self._fk_answer = LastAnswer(), LastAnswer()
         self._pub_ref = self.create_publisher(JointState, names.JOINT_REFERENCE, qos.STATE_QOS)
         self._pub_pose = self.create_publisher(PoseStamped, names.PLATE_POSE, qos.STATE_QOS)
@@ -82,7 +85,7 @@ class KinematicsNode(Node):
             self._pub_pose.publish(*repeat)
             return
         try:
-            theta, _ = msg_to_joints(msg, low=self._range[0], high=self._range[1])
+            theta, _ = msg_to_joints(msg, low=self._range[0], high=self._range[1], speed=self._speed)
             self._check_stamp(msg)
         except MessageError as err:
             return self._drops("joint state", err)

@@ -24,13 +24,15 @@ __all__ = ["MessageError", "pose_fields", "fields_to_pose", "wire_pose", "pose_t
            "joints_to_msg", "msg_to_joints", "wrench_to_msg", "msg_to_wrench", "vector_to_msg", "msg_to_vector",
            "euler_to_quaternion", "quaternion_to_euler", "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns",
            "ns_to_stamp", "command_to_msg", "msg_to_command", "check_stamp", "STAMP_TOLERANCE",
-           "JOINT_READING_MARGIN"]
+           "JOINT_READING_MARGIN", "JOINT_SPEED_MARGIN"]
 
 #: [s] how far a message's stamp may be from the receiving node's clock (the hosts' clocks must agree better)
 STAMP_TOLERANCE = 1.0
 #: [rad] how far past the arm's mechanical stops an encoder reading may lie (backlash, compliance, the count): OUR
 #: CHOICE, a tenth of a radian, some 16 encoder counts
 JOINT_READING_MARGIN = 0.1
+#: how many times the motors' top speed a joint velocity (measured or referenced) may reach: OUR CHOICE
+JOINT_SPEED_MARGIN = 2.0
 _KNOWN_JOINTS = frozenset(JOINT_NAMES)
 
 
@@ -143,13 +145,14 @@ def pose_to_msg(pose, stamp: Time, frame_id: str = BASE_FRAME) -> PoseStamped:
     return msg
 
 
-def msg_to_pose(msg: PoseStamped, frame_id: str = BASE_FRAME) -> np.ndarray:
+def msg_to_pose(msg: PoseStamped, frame_id: str = BASE_FRAME, box=None) -> np.ndarray:
     """[x, y, z, alpha, beta, gamma] of a pose in ``frame_id``; the quaternion is normalised, and must not be near
-    zero.
+    zero; with ``box`` = (low, high) (6,) each, the pose must lie in it.
     """
     _frame(msg.header, frame_id, "pose")
     pos, ori = msg.pose.position, msg.pose.orientation
-    return fields_to_pose([pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w])
+    pose = fields_to_pose([pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w])
+    return pose if box is None else _bounded(pose, "pose", *box)
 
 
 def joints_to_msg(position, stamp: Time, velocity=None, names: Sequence[str] = JOINT_NAMES) -> JointState:
@@ -163,9 +166,9 @@ def joints_to_msg(position, stamp: Time, velocity=None, names: Sequence[str] = J
 
 
 def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES, low: float = -math.inf,
-                  high: float = math.inf) -> tuple[np.ndarray, np.ndarray | None]:
+                  high: float = math.inf, speed: float = math.inf) -> tuple[np.ndarray, np.ndarray | None]:
     """(position, velocity or None) ordered as ``names``; every name must be present, once, and a joint of the
-    robot; values finite, positions in [``low``, ``high``] [rad].
+    robot; values finite, positions in [``low``, ``high``] [rad], velocities within +-``speed`` [rad/s].
     """
     index = {n: k for k, n in enumerate(msg.name)}
     if len(index) != len(msg.name) or not _KNOWN_JOINTS.issuperset(index):
@@ -178,7 +181,8 @@ def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES, low: floa
     pos = _bounded(_finite([msg.position[index[n]] for n in names], "joint position"), "joint position", low, high)
     vel = None
     if len(msg.velocity) == len(msg.name):
-        vel = _finite([msg.velocity[index[n]] for n in names], "joint velocity")
+        vel = _bounded(_finite([msg.velocity[index[n]] for n in names], "joint velocity"), "joint velocity", -speed,
+                       speed)
     elif len(msg.velocity):
         raise MessageError(f"joint state has {len(msg.name)} names but {len(msg.velocity)} velocities")
     return pos, vel

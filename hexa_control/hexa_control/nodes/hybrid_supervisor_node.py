@@ -78,6 +78,7 @@ class HybridSupervisorNode(Node):
         ft = load_ft_sensor()
         # a reading beyond twice the sensor's nominal capacity is no measurement (OUR CHOICE of the margin)
         self._ft_limit = 2.0 * np.concatenate([ft.force_range, ft.torque_range])
+        self._box = tuple(np.asarray(b, dtype=float) for b in kin.geometry.workspace_box)   # no pose lies outside
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
@@ -133,7 +134,7 @@ class HybridSupervisorNode(Node):
 
     def _pose(self, msg: PoseStamped) -> np.ndarray | None:
         try:
-            pose = msg_to_pose(msg)
+            pose = msg_to_pose(msg, box=self._box)
             self._check_stamp(msg)
             return pose
         except MessageError as err:

@@ -18,6 +18,7 @@ from hexa_description import load_geometry, load_motors
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import (
     JOINT_READING_MARGIN,
+    JOINT_SPEED_MARGIN,
     MessageError,
     check_stamp,
     command_to_msg,
@@ -53,7 +54,7 @@ class MotorPidNode(Node):
         self._answer = LastAnswer()
         self._drops = Drops(self)
         low, high = load_geometry().limits.arm_angle   # the arm's mechanical stops
-        self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN)
+        self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN, JOINT_SPEED_MARGIN * motors.top_speed)
         self._pub = self.create_publisher(JointState, names.motor_command(i), qos.COMMAND_QOS)
         self._pub_state = self.create_publisher(JointState, "~/state", qos.STATE_QOS) if selection.publish_state \
             else None
@@ -63,17 +64,22 @@ class MotorPidNode(Node):
         self.create_timer(1.0, self._publish_diagnostics)
 
     def _pick(self, msg: JointState, what: str) -> tuple[float, float] | None:
-        """(position, velocity or 0) of this node's joint; None (dropped) for a message without it, malformed, out
-        of the arm's range or (clock wall) stamped far from now.
+        """(position, velocity or 0) of this node's joint; None (dropped) for a message without it, malformed, with
+        any entry out of the arms' range or speed (the whole message is judged: one bad joint makes every joint of
+        it suspect) or (clock wall) stamped far from now.
         """
         try:
-            pos, vel = msg_to_joints(msg, (self.joint,), *self._range)
+            carried = tuple(msg.name)
+            if self.joint not in carried:
+                raise MessageError(f"no {self.joint} in {list(carried)}")
+            pos, vel = msg_to_joints(msg, carried, *self._range)
+            k = carried.index(self.joint)
             if not self.lockstep:
                 check_stamp(msg.header.stamp, now_seconds(self))
         except MessageError as err:
             self._drops(what, err)
             return None
-        return float(pos[0]), 0.0 if vel is None else float(vel[0])
+        return float(pos[k]), 0.0 if vel is None else float(vel[k])
 
     def _on_reference(self, msg: JointState) -> None:
         picked = self._pick(msg, "joint reference")
