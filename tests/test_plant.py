@@ -241,7 +241,7 @@ def test_surface_through_the_tool_is_refused():
 
 @pytest.mark.parametrize("bad, match", [
     (dict(dt=0.5), "physics step"), (dict(mechanism="delta"), "mechanism"), (dict(backlash=-0.1), "backlash"),
-    (dict(ft_bias=(1.0,)), "ft_bias"), (dict(motor_spread=0.5), None)])
+    (dict(ft_bias=(1.0,)), "ft_bias"), (dict(motor_spread=0.5), None), (dict(stop_stiffness=-1.0), "stop_stiffness")])
 def test_bad_config_is_refused(bad, match):
     with pytest.raises(ValueError, match=match):
         HexaPlant(PlantConfig(**bad)).close()
@@ -265,13 +265,12 @@ def test_render_shows_the_robot():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("motors", ["one", "all"])
-@pytest.mark.parametrize("period", [1, 5, 50], ids=lambda n: f"every {n} ms")
+@pytest.mark.parametrize("period", [1, 5, 50, 500], ids=lambda n: f"every {n} ms")
 def test_bang_bang_voltages_keep_the_mechanism_closed(plant, motors, period):
     """+-12 V alternating every ``period`` physics steps (1 ms each) for 10 s, on motor 1 or on all six (in
     phase, the hardest on the chains): in-rating inputs break no real robot, so the plant keeps its chains closed.
-    Every 50 ms the arms reach their mechanical stops (without the stops the chains tore there). Not covered, as
-    it is not met: every 500 ms, the arms held at full voltage against the stops for 0.4 s, the closure error
-    reaches 0.52-0.57 mm against the 0.5 mm limit (15 or 30 solver iterations alike).
+    From 50 ms on the arms reach their mechanical stops (without stops the chains tore there; the largest closure
+    error, 500 ms on motor 1 with the others unpowered: 0.49 mm of the 0.5 mm allowed).
     """
     plant.reset()
     mask = np.array([1.0, 0, 0, 0, 0, 0]) if motors == "one" else np.ones(6)

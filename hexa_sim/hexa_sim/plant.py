@@ -78,6 +78,13 @@ class PlantConfig:
     environment: Environment = field(default_factory=Environment)
     closure_limit: float = 0.0005        # [m]; a larger loop-closure error raises MechanismBrokenError
     solver_iterations: int = 15          # PyBullet constraint solver iterations per step (10: 2x the closure error)
+    # the arms' mechanical stops (geometry.yaml arm_angle), compliant (rubber): a spring-damper on the rotor past a
+    # stop, exactly 0 inside the range. OUR CHOICE, the real stops' compliance being unknown: the stall torque
+    # (about 5 N m) presses 0.02 rad in; critically damped with the rotor's inertia (0.011 kg m^2). Stiffer stops
+    # (500-2000 N m/rad) left the chains 0.505-0.567 mm open with the arms held against them (limit 0.5 mm), and
+    # PyBullet's own joint limits changed the motion inside the range too.
+    stop_stiffness: float = 250.0        # [N m/rad]
+    stop_damping: float = 3.3            # [N m s/rad]
     erp: float = 0.8                     # error reduction of the joint constraints (closure drift per step)
     gui: bool = False                    # open PyBullet's GUI (needs a display); DIRECT otherwise
     visual: bool = False                 # build visual shapes (for render(); implied by gui)
@@ -96,6 +103,9 @@ class PlantConfig:
         if not 1 <= self.solver_iterations <= 500 or not 0.0 < self.erp <= 1.0:
             raise ValueError(f"need 1 <= solver_iterations <= 500 and 0 < erp <= 1, got "
                              f"{self.solver_iterations}, {self.erp}")
+        if not (0.0 <= self.stop_stiffness <= 1e5 and 0.0 <= self.stop_damping <= 1e3):
+            raise ValueError(f"need 0 <= stop_stiffness <= 1e5 N m/rad and 0 <= stop_damping <= 1e3 N m s/rad, got "
+                             f"{self.stop_stiffness}, {self.stop_damping}")
         if len(self.ft_bias) != 6:
             raise ValueError(f"ft_bias must have 6 entries [N, N m], got {self.ft_bias}")
         if not isinstance(self.environment, Environment):
@@ -268,9 +278,6 @@ class HexaPlant:
         c.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0)
         if n > 1 and self.backlash > 0:
             c.changeDynamics(body, 1, jointLowerLimit=-self.backlash / 2, jointUpperLimit=self.backlash / 2)
-        if n > 1:   # the arm's mechanical stops, on the rotor (the arm's angle less the play)
-            low, high = geo.limits.arm_angle
-            c.changeDynamics(body, 0, jointLowerLimit=low, jointUpperLimit=high)
         constraint = None
         if self.plate is not None:
             constraint = c.createConstraint(body, n - 1, self.plate, -1, p.JOINT_POINT2POINT, [0, 0, 0],
@@ -374,10 +381,23 @@ class HexaPlant:
 
     def _apply_motor_torques(self, voltage: np.ndarray) -> None:
         """The torques of eqs. (20)-(22) at the rotors' present speeds, handed to PyBullet for the next step."""
-        tau = self.motors.torque(voltage, self._q[:, 0], self._dq[:, 0]).tolist()
+        q, dq = self._q[:, 0], self._dq[:, 0]
+        tau = self.motors.torque(voltage, q, dq)
+        if self.plate is not None:
+            tau = tau + self._stop_torque(q, dq)
+        tau = tau.tolist()
         set_torque = self._set_torque
         for i, body in enumerate(self._bodies):
             set_torque(body, 0, p.TORQUE_CONTROL, force=tau[i])
+
+    def _stop_torque(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """The mechanical stops' torque [N m] on each rotor at angle ``q`` [rad], speed ``dq`` [rad/s]: exactly 0
+        inside the arm's range, so the motion there is untouched.
+        """
+        low, high = self.geometry.limits.arm_angle
+        past = np.minimum(q - low, 0.0) + np.maximum(q - high, 0.0)
+        cfg = self.config
+        return np.where(past != 0.0, -cfg.stop_stiffness * past - cfg.stop_damping * dq, 0.0)
 
     def cost_breakdown(self, steps: int, voltage) -> dict[str, float]:
         """Time ``steps`` physics steps at fixed voltages [V] (the simulation advances), by phase: ``motor``
