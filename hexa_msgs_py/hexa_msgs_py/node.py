@@ -114,15 +114,19 @@ class Drops:
     def __init__(self, node: Node) -> None:
         self._node = node
         self.count = 0
+        self.by_input: dict[str, int] = {}
         self.last = ""
 
     def __call__(self, what: str, err: Exception) -> None:
         self.count += 1
+        self.by_input[what] = self.by_input.get(what, 0) + 1
         self.last = f"{what}: {err}"
         self._node.get_logger().warning(f"dropped {self.last}", throttle_duration_sec=1.0)
 
     def values(self) -> dict:
-        return {"dropped_messages": self.count, "last_dropped": self.last}
+        """``dropped_messages`` (all), ``dropped_by_input`` ("what: n, ..."), ``last_dropped`` (with the reason)."""
+        return {"dropped_messages": self.count, "last_dropped": self.last,
+                "dropped_by_input": ", ".join(f"{k}: {n}" for k, n in sorted(self.by_input.items()))}
 
 
 def diagnostic_array(node: Node, level: int, message: str, values: dict) -> DiagnosticArray:

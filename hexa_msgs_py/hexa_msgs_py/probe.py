@@ -66,6 +66,9 @@ class Probe:
         return False
 
     def close(self) -> None:
+        """Stop and destroy the probe's node (again: nothing)."""
+        if self.context.ok() is False:
+            return
         self._running = False
         self._thread.join(timeout=5.0)
         self.executor.shutdown()
