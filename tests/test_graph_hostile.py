@@ -1,8 +1,8 @@
 """Hostile input over real DDS: any process on the domain may publish to any topic and set any parameter. A seeded
-fuzzer drives every topic the sim graph subscribes to (clock wall, PyBullet plant, the robot holding its home pose)
-with malformed messages of each type, then sets hostile values on every parameter of every node. No node may die,
-the robot may not move, no hostile parameter may be taken, and a valid gain still is. A second publisher on a
-motor command topic latches 0 V on every motor until ~/release_commands (hexa_msgs_py.ownership).
+fuzzer drives every topic the sim and hw graphs subscribe to (clock wall, the robot holding its home pose) with
+malformed messages of each type, then sets hostile values on every parameter of every node. No node may die, no
+hostile message may reach the controllers, no hostile parameter may be taken, and a valid gain still is. A second
+publisher on a motor command topic latches 0 V on every motor until ~/release_commands (hexa_msgs_py.ownership).
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import pytest
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from graph_tools import assert_clean_exit, poses, sim_graph, start, wait_until
+from graph_tools import EmulatorProcess, assert_clean_exit, hw_graph, sim_graph, start, wait_until
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
@@ -141,80 +141,123 @@ def hostile_parameters(probe: Probe, node: str) -> list[str]:
     return accepted + changed
 
 
-def test_hostile_messages_and_parameters_change_nothing(tmp_path):
+def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) -> dict:
+    """Launch ``graph``; once the plate (``pose_topic``: the ground truth, or FK of the encoders) has settled at home
+    (its position varied by less than ``settled_within`` [m] over the last second), fuzz SUBSCRIBED for
+    ``seconds``, then hostile parameters on every node and a valid kp; what was seen.
+    """
     rng = np.random.default_rng(16)
-    graph = sim_graph(tmp_path, backend="pybullet", clock="wall", hexa_trajectory={"start_delay": 60.0})
-    # two probes: the observer stays to the end; the watch (the fuzzer's publishers, the ground truth and the
+    # two probes: the observer stays to the end; the watch (the fuzzer's publishers, the plate pose and the
     # references) is closed after the fuzzing, so that the observer alone keeps up with the states afterwards
     observer = Probe({names.JOINT_STATES: JointState, names.PLATE_POSE: PoseStamped,
                       names.DIAGNOSTICS: DiagnosticArray})
-    watch = Probe({names.TRUE_PLATE_POSE: PoseStamped, names.JOINT_REFERENCE: JointState,
-                   names.POSE_REFERENCE: PoseStamped})
+    watch = Probe({pose_topic: PoseStamped, names.JOINT_REFERENCE: JointState, names.POSE_REFERENCE: PoseStamped})
     fuzzer = {topic: watch.node.create_publisher(kind, topic, qos.STATE_QOS) for topic, kind in SUBSCRIBED.items()}
     launcher = start(graph)
+    out = {}
     try:
         assert observer.wait_for(names.PLATE_POSE, 400, timeout=60), "\n".join(launcher.lines[-30:])
-        # the PIDs bring the plate to the home pose and hold it: it has settled when its true pose varied by less than
-        # 0.1 mm over the last second (their integrals build up against gravity and the gearbox friction first)
-        settled = lambda: np.ptp(poses(watch.take(names.TRUE_PLATE_POSE)[-200:])[1][:, :3], axis=0).max() < 1e-4  # noqa: E731
+        # the PIDs bring the plate to the home pose and hold it (their integrals build up against gravity and the
+        # gearbox friction first)
+        settled = lambda: np.ptp(plate_poses(watch.take(pose_topic)[-200:])[:, :3], axis=0).max() < settled_within  # noqa: E731
         assert wait_until(settled, 30.0) is not None, "the plate never settled at home"
-        rest = poses(watch.take(names.TRUE_PLATE_POSE)[-200:])[1].mean(axis=0)
-        sent = dict.fromkeys(SUBSCRIBED, 0)
+        rest = plate_poses(watch.take(pose_topic)[-200:]).mean(axis=0)
+        out["sent"] = sent = dict.fromkeys(SUBSCRIBED, 0)
         t_start = time.monotonic()
-        t_end = t_start + 5.0
-        while time.monotonic() < t_end:   # 5 s of hostile messages, every topic in turn, 15 rounds a second
+        while time.monotonic() < t_start + seconds:   # every topic in turn, 15 rounds a second
             for topic, publisher in fuzzer.items():
                 publisher.publish(GENERATORS[SUBSCRIBED[topic]](rng))
                 sent[topic] += 1
             time.sleep(1 / 15)
-        fuzzed = poses([(t, m) for t, m in watch.take(names.TRUE_PLATE_POSE) if t >= t_start])[1]
-        told = genuine_references(watch, t_start - 1.0)
+        fuzzed = plate_poses([(t, m) for t, m in watch.take(pose_topic) if t >= t_start])
+        out["drift"] = np.abs(fuzzed - rest).max(axis=0)
+        out["told"] = genuine_references(watch, t_start - 1.0)
         watch.close()
         dead = {label: code for label, p in launcher.processes.items() if (code := p.poll()) is not None}
         assert not dead, f"{dead} died under the fuzzing:\n" + "\n".join(launcher.lines[-40:])
-        refused = [a for node in graph_nodes(graph) for a in hostile_parameters(observer, node)]
-        kp = 1.01 * get_kp(observer)
-        valid = set_kp(observer, kp)
-        kp_after = get_kp(observer)
+        out["refused"] = [a for node in graph_nodes(graph) for a in hostile_parameters(observer, node)]
+        out["kp"] = 1.01 * get_kp(observer)
+        out["valid"] = set_kp(observer, out["kp"])
+        out["kp_after"] = get_kp(observer)
         observer.clear()
         time.sleep(2.0)
-        recent = {t: len(observer.take(t)) for t in (names.JOINT_STATES, names.PLATE_POSE)}
-        alive = {label: p.poll() for label, p in launcher.processes.items()}
+        out["recent"] = {t: len(observer.take(t)) for t in (names.JOINT_STATES, names.PLATE_POSE)}
+        out["alive"] = {label: p.poll() for label, p in launcher.processes.items()}
         diagnostics = [s for _, d in observer.take(names.DIAGNOSTICS) for s in d.status]
+        out["counts"] = {s.name: {v.key: v.value for v in s.values} for s in diagnostics}
     finally:
         codes = launcher.stop()
         observer.close()
         watch.close()
-    assert all(code is None for code in alive.values()), alive
     assert_clean_exit(launcher, codes)
-    # the states flowed at rate afterwards (2 s)
-    assert all(n >= 0.9 * 2.0 * RATE for n in recent.values()), recent
+    return out
+
+
+def assert_nothing_taken(out: dict) -> None:
+    """Every node alive, the states at rate afterwards (2 s), every fuzzed input's drops counted, the genuine
+    references unchanged, no hostile parameter taken and a valid gain taken.
+    """
+    assert all(code is None for code in out["alive"].values()), out["alive"]
+    assert all(n >= 0.9 * 2.0 * RATE for n in out["recent"].values()), out["recent"]
     # every node dropped, and counted by input in its diagnostics, what came on each of its fuzzed inputs
     inputs = {"/hexa_supervisor": ("pose", "F/T reading"), "/hexa_kinematics": ("joint state", "pose reference")}
     inputs |= {f"/motor_{i}_pid": ("joint state", "joint reference") for i in range(1, 7)}
-    counts = {s.name: {v.key: v.value for v in s.values} for s in diagnostics}
+    counts = out["counts"]
     for node, what in inputs.items():
         by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
         assert all(int(by_input.get(w, 0)) > 0 for w in what), (node, by_input)
     # reported, not judged: the drops against what was sent. Reliable keep-last-10 readers lose messages when their
-    # process stalls for 50 ms, and the supervisor dropped more than it was sent in some runs (genuine messages:
-    # why is not yet found), so the figures do not add up exactly
-    print("sent", sent, "dropped", {n: counts[n]["dropped_by_input"] for n in inputs})
+    # process stalls for 50 ms, and the supervisor dropped more than it was sent in some runs (genuine x_c of a
+    # plate tilted out of the workspace box), so the figures do not add up exactly
+    print("sent", out["sent"], "dropped", {n: counts[n]["dropped_by_input"] for n in inputs})
     # what the controllers were told did not change: the genuine x_r and theta_r (the valid messages on those
     # topics; the fuzzer's are invalid by construction) stayed where they were before the fuzzing
-    for topic, values in told.items():
+    for topic, values in out["told"].items():
         assert len(values) >= 10 and np.ptp(values, axis=0).max() <= 1e-9, (topic, len(values), np.ptp(values, axis=0))
-    assert not refused, f"hostile parameters taken: {refused}"
-    assert valid.successful and kp_after == kp, (valid.reason, kp_after, kp)
+    assert not out["refused"], f"hostile parameters taken: {out['refused']}"
+    assert out["valid"].successful and out["kp_after"] == out["kp"], (out["valid"].reason, out["kp_after"], out["kp"])
+
+
+def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
+    graph = sim_graph(tmp_path, backend="pybullet", clock="wall", hexa_trajectory={"start_delay": 60.0})
+    out = fuzz(graph, names.TRUE_PLATE_POSE, settled_within=1e-4)
+    assert_nothing_taken(out)
     # the plate's true pose over the fuzzing: reported, not judged. Nothing reached the controllers' references
     # (above), yet in some runs it moved beyond the hold's band (each arm within an encoder count: 2.0 mm, 25 mrad at
     # home): 0.1-9 mm in most, once 15 mm and 212 mrad, when motor_5_pid also missed 7-11 of the 69 hostile messages
     # of each of its inputs (a process starved for over 50 ms loses them from its keep-last-10 queue, genuine ones
     # too, and stops commanding); 0.06-1.3 mm without the hostile messages. The plant's process stalled 66-73 ms in
     # every run. README "Hostile input".
-    drift = np.abs(fuzzed - rest).max(axis=0)
-    print(f"plate drift under {sum(sent.values())} hostile messages: {np.round(drift * 1e3, 3)} (mm, mrad); the "
-          f"hold's band {np.round(hold_band() * 1e3, 3)}")
+    print(f"plate drift under {sum(out['sent'].values())} hostile messages: {np.round(out['drift'] * 1e3, 3)} "
+          f"(mm, mrad); the hold's band {np.round(hold_band() * 1e3, 3)}")
+
+
+def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
+    """The same on the hw graph, the bridge on the board emulator (its motor models): the plate pose is the
+    encoders' FK there.
+    """
+    emulator = EmulatorProcess(tmp_path / "tty")
+    try:
+        graph = hw_graph(tmp_path / "hw", emulator.link, hexa_trajectory={"start_delay": 60.0})
+        # the encoders' FK steps by counts: settled when it moves within one count of every arm
+        out = fuzz(graph, names.PLATE_POSE, settled_within=float(hold_band()[:3].max()))
+    finally:
+        emulator.stop()
+    assert_nothing_taken(out)
+    print(f"encoders' plate drift under {sum(out['sent'].values())} hostile messages: "
+          f"{np.round(out['drift'] * 1e3, 3)} (mm, mrad)")
+
+
+def plate_poses(samples) -> np.ndarray:
+    """The valid poses (n, 6) of (receive time, PoseStamped) ``samples``: /plate/pose carries the fuzzer's too."""
+    box = tuple(np.asarray(b, dtype=float) for b in load_geometry().workspace_box)
+    rows = []
+    for _, msg in samples:
+        try:
+            rows.append(msg_to_pose(msg, box=box))
+        except MessageError:
+            pass
+    return np.array(rows).reshape(-1, 6)
 
 
 def genuine_references(probe: Probe, since: float) -> dict[str, np.ndarray]:
@@ -263,12 +306,20 @@ def set_kp(probe: Probe, value: float):
     return wait(client.set_parameters([Parameter("kp", value=value)])).results[0]
 
 
-def test_a_second_command_publisher_latches_zero_volts(tmp_path):
-    graph = sim_graph(tmp_path, clock="wall")
-    observer = Probe({names.APPLIED_VOLTAGE: JointState, names.DIAGNOSTICS: DiagnosticArray})
+@pytest.mark.parametrize("target", ["plant", "bridge"])
+def test_a_second_command_publisher_latches_zero_volts(tmp_path, target):
+    """An intruder on /motor_3/command: every motor at 0 V (what the plant applies, what the bridge sends to the
+    board emulator), ERROR naming the publishers, the release refused while it publishes and taken after.
+    """
+    # the bridge on the emulated PyBullet robot: its arms need a holding voltage (the motor models alone need none)
+    emulator = EmulatorProcess(tmp_path / "tty", "--plant", "pybullet") if target == "bridge" else None
+    graph = sim_graph(tmp_path, clock="wall") if emulator is None else hw_graph(tmp_path / "hw", emulator.link)
+    node = "/hexa_plant" if emulator is None else "/hexa_bridge"
+    voltage = names.APPLIED_VOLTAGE if emulator is None else names.BRIDGE_VOLTAGE
+    observer = Probe({voltage: JointState, names.DIAGNOSTICS: DiagnosticArray})
     launcher = start(graph)
     try:
-        driven = lambda: any(v != 0.0 for _, m in observer.take(names.APPLIED_VOLTAGE)[-5:] for v in m.effort)  # noqa: E731
+        driven = lambda: any(v != 0.0 for _, m in observer.take(voltage)[-5:] for v in m.effort)  # noqa: E731
         assert wait_until(driven, 60.0) is not None, "\n".join(launcher.lines[-30:])
         intruder = observer.node.create_publisher(JointState, names.motor_command(3), qos.COMMAND_QOS)
         msg = JointState(name=["motor_3"], effort=[12.0])
@@ -277,18 +328,22 @@ def test_a_second_command_publisher_latches_zero_volts(tmp_path):
             msg.header.stamp = seconds_to_stamp(time.time())
             intruder.publish(msg)
             time.sleep(0.01)
-        recent = observer.take(names.APPLIED_VOLTAGE)[-50:]
-        refused = call_trigger(observer, "/hexa_plant/release_commands")
-        conflict = [s for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
-                    if s.name == "/hexa_plant" and s.message.startswith("command conflict")]
+        recent = observer.take(voltage)[-50:]
+        refused = call_trigger(observer, f"{node}/release_commands")
+        conflict = lambda: [s for _, d in observer.take(names.DIAGNOSTICS) for s in d.status  # noqa: E731
+                            if s.name == node and s.message.startswith("command conflict")]
+        wait_until(conflict, 3.0)   # the diagnostics come at 1 Hz
+        conflict = conflict()
         observer.node.destroy_publisher(intruder)
         time.sleep(0.5)
-        released = call_trigger(observer, "/hexa_plant/release_commands")
+        released = call_trigger(observer, f"{node}/release_commands")
         observer.clear()
         again = wait_until(driven, 5.0)
     finally:
         codes = launcher.stop()
         observer.close()
+        if emulator is not None:
+            emulator.stop()
     assert_clean_exit(launcher, codes)
     assert recent and all(v == 0.0 for _, m in recent for v in m.effort), "every motor at 0 V while latched"
     assert conflict and "/motor_3/command has 2 publishers" in conflict[-1].message, conflict
