@@ -55,9 +55,26 @@ def _frame(header, frame_id: str, what: str) -> None:
         raise MessageError(f"{what} must be in frame {frame_id!r}, got {header.frame_id!r}")
 
 
+def _checked(values: list[float], what: str, low: float, high: float) -> list[float]:
+    """``values`` (floats), refused when one is not finite or outside [``low``, ``high``]: plain Python, as a
+    message holds a handful of values, where each numpy call costs more than the check.
+    """
+    if not all(map(math.isfinite, values)):
+        raise MessageError(f"{what} holds a non-finite value: {values}")
+    if values and (min(values) < low or max(values) > high):
+        raise MessageError(f"{what} {[round(v, 6) for v in values]} outside [{low}, {high}]")
+    return values
+
+
 def _bounded(arr: np.ndarray, what: str, low, high) -> np.ndarray:
-    if np.any(arr < low) or np.any(arr > high):
-        raise MessageError(f"{what} {np.round(arr, 6).tolist()} outside [{low}, {high}]")
+    """``arr``, refused when an entry is outside [``low``, ``high``] (scalars, or sequences of its length)."""
+    values = arr.tolist()
+    if isinstance(low, (int, float)):
+        inside = min(values) >= low and max(values) <= high
+    else:
+        inside = all(lo <= v <= hi for v, lo, hi in zip(values, low, high, strict=True))
+    if not inside:
+        raise MessageError(f"{what} {[round(v, 6) for v in values]} outside [{low}, {high}]")
     return arr
 
 
@@ -178,12 +195,12 @@ def msg_to_joints(msg: JointState, names: Sequence[str] = JOINT_NAMES, low: floa
         raise MessageError(f"joint state lacks {missing} (has {list(msg.name)})")
     if len(msg.position) != len(msg.name):
         raise MessageError(f"joint state has {len(msg.name)} names but {len(msg.position)} positions")
-    pos = _bounded(_finite([msg.position[index[n]] for n in names], "joint position"), "joint position", low, high)
+    position, velocity = msg.position, msg.velocity
+    pos = np.array(_checked([float(position[index[n]]) for n in names], "joint position", low, high))
     vel = None
-    if len(msg.velocity) == len(msg.name):
-        vel = _bounded(_finite([msg.velocity[index[n]] for n in names], "joint velocity"), "joint velocity", -speed,
-                       speed)
-    elif len(msg.velocity):
+    if len(velocity) == len(msg.name):
+        vel = np.array(_checked([float(velocity[index[n]]) for n in names], "joint velocity", -speed, speed))
+    elif len(velocity):
         raise MessageError(f"joint state has {len(msg.name)} names but {len(msg.velocity)} velocities")
     return pos, vel
 
@@ -226,7 +243,9 @@ def msg_to_wrench(msg: WrenchStamped, frame_id: str = FT_FRAME, limit=math.inf) 
     _frame(msg.header, frame_id, "wrench")
     f, t = msg.wrench.force, msg.wrench.torque
     w = _finite([f.x, f.y, f.z, t.x, t.y, t.z], "wrench")
-    return _bounded(w, "wrench", -np.asarray(limit), np.asarray(limit))
+    if isinstance(limit, (int, float)):
+        return _bounded(w, "wrench", -limit, limit)
+    return _bounded(w, "wrench", [-x for x in limit], list(limit))
 
 
 def vector_to_msg(vector, stamp: Time, frame_id: str = BASE_FRAME) -> Vector3Stamped:

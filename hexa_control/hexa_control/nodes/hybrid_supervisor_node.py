@@ -77,8 +77,8 @@ class HybridSupervisorNode(Node):
         self._drops = Drops(self)
         ft = load_ft_sensor()
         # a reading beyond twice the sensor's nominal capacity is no measurement (OUR CHOICE of the margin)
-        self._ft_limit = 2.0 * np.concatenate([ft.force_range, ft.torque_range])
-        self._box = tuple(np.asarray(b, dtype=float) for b in kin.geometry.workspace_box)   # no pose lies outside
+        self._ft_limit = (2.0 * np.concatenate([ft.force_range, ft.torque_range])).tolist()
+        self._box = tuple(np.asarray(b, dtype=float).tolist() for b in kin.geometry.workspace_box)   # none outside
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)

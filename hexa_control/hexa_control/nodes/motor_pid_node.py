@@ -63,10 +63,10 @@ class MotorPidNode(Node):
         self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, qos.STATE_QOS)
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _pick(self, msg: JointState, what: str) -> tuple[float, float] | None:
+    def _pick(self, msg: JointState, what: str, now: float | None) -> tuple[float, float] | None:
         """(position, velocity or 0) of this node's joint; None (dropped) for a message without it, malformed, with
         any entry out of the arms' range or speed (the whole message is judged: one bad joint makes every joint of
-        it suspect) or (clock wall) stamped far from now.
+        it suspect) or, given ``now`` (clock wall, the node's clock [s]), stamped far from it.
         """
         try:
             carried = tuple(msg.name)
@@ -74,30 +74,32 @@ class MotorPidNode(Node):
                 raise MessageError(f"no {self.joint} in {list(carried)}")
             pos, vel = msg_to_joints(msg, carried, *self._range)
             k = carried.index(self.joint)
-            if not self.lockstep:
-                check_stamp(msg.header.stamp, now_seconds(self))
+            if now is not None:
+                check_stamp(msg.header.stamp, now)
         except MessageError as err:
             self._drops(what, err)
             return None
         return float(pos[k]), 0.0 if vel is None else float(vel[k])
 
     def _on_reference(self, msg: JointState) -> None:
-        picked = self._pick(msg, "joint reference")
+        now = None if self.lockstep else now_seconds(self)
+        picked = self._pick(msg, "joint reference", now)
         if picked is None:
             return
         if self.lockstep:
             self._arrived(msg, "reference", picked)
         else:
-            self.core.set_reference(*picked, stamp_to_seconds(msg.header.stamp), now_seconds(self))
+            self.core.set_reference(*picked, stamp_to_seconds(msg.header.stamp), now)
 
     def _on_measurement(self, msg: JointState) -> None:
-        picked = self._pick(msg, "joint state")
+        now = None if self.lockstep else now_seconds(self)
+        picked = self._pick(msg, "joint state", now)
         if picked is None:
             return
         if self.lockstep:
             self._arrived(msg, "measurement", picked)
         else:
-            self._command(msg, picked[0], now_seconds(self))
+            self._command(msg, picked[0], now)
 
     def _arrived(self, msg: JointState, name: str, picked: tuple[float, float]) -> None:
         """Lockstep: command once the tick's measurement and reference are both in; a re-sent tick gets the same
