@@ -1,8 +1,9 @@
 """Kinematics benchmarks (``make bench``): each figure measured in the same run as its naive reference.
 
 References: a straightforward per-pose numpy IK (eqs. 1-7 with the workspace checks, as one would write it
-from the paper) and scipy.optimize.fsolve FK from the home pose. Also shown: a vectorised numpy IK (closure
-only, no checks), the fairest numpy baseline for batches.
+from the paper), the same checks vectorised over the batch in numpy (the reference for batch IK), and
+scipy.optimize.fsolve FK from the home pose. Also shown: a vectorised numpy IK of the closure only, without
+checks, which does less work than the library.
 """
 from __future__ import annotations
 
@@ -92,6 +93,48 @@ def numpy_vectorised_ik(kin: HexaKinematics, poses: np.ndarray) -> np.ndarray:
     return np.arctan2(a * c + b * sq, a * b - c * sq)
 
 
+def numpy_vectorised_checked_ik(kin: HexaKinematics, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:class:`NaiveIK` vectorised over the batch: the same checks (eq. 11, the arm range, the spherical cone, the
+    universal joint, the rod pairs sampled at 11 points), returning (theta, valid mask). The fair numpy reference
+    for the checked batch IK.
+    """
+    g = kin.geometry
+    R = Rotation.from_euler("ZYX", poses[:, 3:]).as_matrix()
+    A = poses[:, None, :3] + np.einsum("nrc,ic->nir", R, g.plate_joints)
+    d = g.base_joints - A
+    l, h, lam = g.arm_lengths, g.rod_lengths, g.arm_angles
+    a = (h ** 2 - l ** 2 - np.einsum("nij,nij->ni", d, d)) / (2 * l)
+    b = np.cos(lam) * d[..., 0] - np.sin(lam) * d[..., 1]
+    c = -d[..., 2]
+    with np.errstate(invalid="ignore"):
+        ok = np.abs(a) / np.sqrt(b * b + c * c) <= 1
+        sq = np.sqrt(b * b + c * c - a * a)
+        theta = np.arctan2(a * c + b * sq, a * b - c * sq)
+        ok &= (theta >= g.limits.arm_angle[0]) & (theta <= g.limits.arm_angle[1])
+        B = g.base_joints + l[:, None] * np.stack([np.cos(lam) * np.cos(theta), -np.sin(lam) * np.cos(theta),
+                                                   -np.sin(theta)], axis=-1)
+        rod = B - A
+        rod_len = np.linalg.norm(rod, axis=-1)
+        axis = np.einsum("nrc,ic->nir", R, kin._axP)
+        cone = np.arccos(np.einsum("nij,nij->ni", rod, axis) / rod_len)
+        arm = B - g.base_joints
+        uni = np.arccos(-np.einsum("nij,nij->ni", arm, rod) / np.linalg.norm(arm, axis=-1) / rod_len)
+        ok &= (cone <= g.limits.spherical_cone) & (uni >= g.limits.universal_angle[0]) \
+            & (uni <= g.limits.universal_angle[1])
+        ok = ok.all(axis=1)
+        s = np.linspace(0, 1, 11)[:, None]
+        for i in range(6):
+            p = A[:, i, None] + s * rod[:, i, None]                     # (n, 11, 3) points along rod i
+            for j in range(i + 1, 6):
+                dd = rod[:, j]
+                t = np.clip(np.einsum("nkc,nc->nk", p - A[:, j, None], dd) / np.einsum("nc,nc->n", dd, dd)[:, None],
+                            0, 1)
+                gap = np.linalg.norm(p - A[:, j, None] - t[..., None] * dd[:, None], axis=-1).min(axis=1)
+                ok &= gap >= g.rods.min_distance
+    theta[~ok] = np.nan
+    return theta, ok
+
+
 def fsolve_fk(kin: HexaKinematics, theta: np.ndarray) -> np.ndarray:
     g = kin.geometry
     lam, l = g.arm_angles, g.arm_lengths
@@ -121,11 +164,17 @@ def main() -> None:
     sample = valid_poses[:300]
     t_naive = best_of(lambda: [naive(p) for p in sample], 3) / len(sample)
     t_vec = best_of(lambda: numpy_vectorised_ik(kin, poses), 3)
+    checked = poses[:100_000]
+    t_chk = best_of(lambda: numpy_vectorised_checked_ik(kin, checked), 3) / len(checked)
+    ref_theta, ref_ok = numpy_vectorised_checked_ik(kin, valid_poses)
+    if not ref_ok.all() or np.abs(ref_theta - valid_theta).max() > 1e-9:
+        raise RuntimeError("the vectorised checked numpy IK disagrees with the library on valid poses")
     ik_rate = len(poses) / t_ik
     rows.append(("batch IK throughput, all checks (1 M poses)", f"{ik_rate / 1e6:.2f} M poses/s",
+                 f"vectorised numpy, the same checks {1 / t_chk / 1e6:.3f} M poses/s ({ik_rate * t_chk:.0f}x); "
                  f"naive per-pose numpy {1 / t_naive / 1e3:.1f} k poses/s ({ik_rate * t_naive:.0f}x); "
-                 f"vectorised numpy, no checks {len(poses) / t_vec / 1e6:.2f} M poses/s "
-                 f"({ik_rate * t_vec / len(poses):.1f}x)", ">= 5 M poses/s, >= 10x naive"))
+                 f"vectorised numpy, closure only (no checks) {len(poses) / t_vec / 1e6:.2f} M poses/s "
+                 f"({ik_rate * t_vec / len(poses):.1f}x)", ">= 5 M poses/s, >= 10x vectorised numpy"))
 
     pose = valid_poses[0]
     lat = per_call(lambda: kin.inverse(pose), 20000)
