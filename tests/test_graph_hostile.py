@@ -143,8 +143,8 @@ def hostile_parameters(probe: Probe, node: str) -> list[str]:
 
 def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) -> dict:
     """Launch ``graph``; once the plate (``pose_topic``: the ground truth, or FK of the encoders) has settled at home
-    (its position varied by less than ``settled_within`` [m] over the last second), fuzz SUBSCRIBED for
-    ``seconds``, then hostile parameters on every node and a valid kp; what was seen.
+    (its position varied by less than ``settled_within`` [m] over the last second), watch it for ``seconds``, fuzz
+    SUBSCRIBED for ``seconds``, then hostile parameters on every node and a valid kp; what was seen.
     """
     rng = np.random.default_rng(16)
     # two probes: the observer stays to the end; the watch (the fuzzer's publishers, the plate pose and the
@@ -159,9 +159,17 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
         assert observer.wait_for(names.PLATE_POSE, 400, timeout=60), "\n".join(launcher.lines[-30:])
         # the PIDs bring the plate to the home pose and hold it (their integrals build up against gravity and the
         # gearbox friction first)
-        settled = lambda: np.ptp(plate_poses(watch.take(pose_topic)[-200:])[:, :3], axis=0).max() < settled_within  # noqa: E731
+        def settled() -> bool:
+            poses = plate_poses(watch.take(pose_topic)[-200:])
+            return len(poses) >= 100 and np.ptp(poses[:, :3], axis=0).max() < settled_within
+
         assert wait_until(settled, 30.0) is not None, "the plate never settled at home"
         rest = plate_poses(watch.take(pose_topic)[-200:]).mean(axis=0)
+        # the same window without hostile messages first: the hold's own wander, to compare the fuzzing's with
+        t_quiet = time.monotonic()
+        time.sleep(seconds)
+        quiet = plate_poses([(t, m) for t, m in watch.take(pose_topic) if t >= t_quiet])
+        out["quiet_drift"] = np.abs(quiet - rest).max(axis=0)
         out["sent"] = sent = dict.fromkeys(SUBSCRIBED, 0)
         t_start = time.monotonic()
         while time.monotonic() < t_start + seconds:   # every topic in turn, 15 rounds a second
@@ -171,6 +179,7 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
             time.sleep(1 / 15)
         fuzzed = plate_poses([(t, m) for t, m in watch.take(pose_topic) if t >= t_start])
         out["drift"] = np.abs(fuzzed - rest).max(axis=0)
+        out["timeouts"] = timeout_ticks(observer.take(names.DIAGNOSTICS), (t_quiet, t_start, time.monotonic()))
         out["told"] = genuine_references(watch, t_start - 1.0)
         watch.close()
         dead = {label: code for label, p in launcher.processes.items() if (code := p.poll()) is not None}
@@ -222,14 +231,16 @@ def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
     graph = sim_graph(tmp_path, backend="pybullet", clock="wall", hexa_trajectory={"start_delay": 60.0})
     out = fuzz(graph, names.TRUE_PLATE_POSE, settled_within=1e-4)
     assert_nothing_taken(out)
-    # the plate's true pose over the fuzzing: reported, not judged. Nothing reached the controllers' references
-    # (above), yet in some runs it moved beyond the hold's band (each arm within an encoder count: 2.0 mm, 25 mrad at
-    # home): 0.1-9 mm in most, once 15 mm and 212 mrad, when motor_5_pid also missed 7-11 of the 69 hostile messages
-    # of each of its inputs (a process starved for over 50 ms loses them from its keep-last-10 queue, genuine ones
-    # too, and stops commanding); 0.06-1.3 mm without the hostile messages. The plant's process stalled 66-73 ms in
-    # every run. README "Hostile input".
-    print(f"plate drift under {sum(out['sent'].values())} hostile messages: {np.round(out['drift'] * 1e3, 3)} "
-          f"(mm, mrad); the hold's band {np.round(hold_band() * 1e3, 3)}")
+    # the robot did not move because of it: the plate's true pose stayed within the hold's band (each arm within an
+    # encoder count: 2.0 mm, 25 mrad at home). Before each node logged a line at start-up, the first dropped message
+    # stalled each PID's process for 100-250 ms (rclpy's first log line scans every loaded module), the plant's
+    # command timeout gave its arm 0 V, and the plate moved 0.3-22 mm, 3-190 mrad (0.03-0.1 mm in the quiet window
+    # just before); with the line, 0.1-0.2 mm. The quiet window and the command-timeout ticks are printed beside it.
+    band = hold_band()
+    print(f"plate drift under {sum(out['sent'].values())} hostile messages: {np.round(out['drift'] * 1e3, 3)}; "
+          f"without, just before: {np.round(out['quiet_drift'] * 1e3, 3)} (mm, mrad); the hold's band "
+          f"{np.round(band * 1e3, 3)}; the plant's command-timeout ticks (without, under): {out['timeouts']}")
+    assert np.all(out["drift"] <= band), (out["drift"], band, out["timeouts"])
 
 
 def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
@@ -244,8 +255,22 @@ def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
     finally:
         emulator.stop()
     assert_nothing_taken(out)
+    # reported, not judged: the hold on the motor models limit-cycles by a few encoder counts, which the FK of the
+    # encoders sees as mm and tens of mrad with or without hostile messages (README "Hostile input")
     print(f"encoders' plate drift under {sum(out['sent'].values())} hostile messages: "
-          f"{np.round(out['drift'] * 1e3, 3)} (mm, mrad)")
+          f"{np.round(out['drift'] * 1e3, 3)}; without, just before: {np.round(out['quiet_drift'] * 1e3, 3)} "
+          "(mm, mrad)")
+
+
+def timeout_ticks(diagnostics, marks) -> list[list[int]]:
+    """The plant's ticks with each motor at 0 V by its command timeout between successive ``marks`` [s, monotonic],
+    from its last diagnostics before each mark (the counts only grow); [] in a graph without the plant.
+    """
+    seen = [(t, [int(x) for x in v.value.strip("[]").split(",")])
+            for t, d in diagnostics for s in d.status if s.name == "/hexa_plant"
+            for v in s.values if v.key == "timeout_ticks"]
+    at = [max((n for t, n in seen if t <= mark), default=None) for mark in marks]
+    return [] if None in at else np.diff(at, axis=0).tolist()
 
 
 def plate_poses(samples) -> np.ndarray:

@@ -36,7 +36,7 @@ from hexa_description import load_motors
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.commands import CommandSubscriptions
 from hexa_msgs_py.convert import MessageError, joints_to_msg, msg_to_command, seconds_to_stamp, wrench_to_msg
-from hexa_msgs_py.node import ERROR, OK, WARN, diagnostic_array, now_seconds, run
+from hexa_msgs_py.node import ERROR, OK, WARN, Throttle, diagnostic_array, now_seconds, run
 from hexa_msgs_py.params import declare
 
 from .realtime import set_fifo
@@ -53,6 +53,8 @@ LEVELS = {"ok": OK, "warning": WARN, "error": ERROR}
 class BridgeNode(LifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_bridge", **kwargs)
+        self._throttles: dict[tuple[str, float], Throttle] = {}
+        self._warn_dropped = Throttle(self.get_logger().warning, 1.0)
         self.params = declare(self, BridgeParams, on_change=self._on_params).value
         motors = load_motors()
         self.link = LinkSupervisor(self.params, self, motors.encoder_resolution, motors.rated.voltage)
@@ -113,16 +115,17 @@ class BridgeNode(LifecycleNode):
         self._tared.set()
 
     def log(self, level: str, text: str, throttle: float = 0.0) -> None:
-        # one call site per severity and filter: rclpy's logger refuses a call site whose severity or filters change
+        # one call site per severity: rclpy's logger refuses a call site whose severity changes
         logger = self.get_logger()
-        if level == "info":
+        if throttle:
+            key = (level, throttle)
+            if key not in self._throttles:
+                self._throttles[key] = Throttle(logger.error if level == "error" else logger.warning, throttle)
+            self._throttles[key](text)
+        elif level == "info":
             logger.info(text)
-        elif level == "warning" and throttle:
-            logger.warning(text, throttle_duration_sec=throttle)
         elif level == "warning":
             logger.warning(text)
-        elif throttle:
-            logger.error(text, throttle_duration_sec=throttle)
         else:
             logger.error(text)
 
@@ -153,7 +156,7 @@ class BridgeNode(LifecycleNode):
             voltage = msg_to_command(msg, names.JOINT_NAMES[index], self.link.voltage_limit)
         except MessageError as err:
             self.link.dropped += 1
-            self.get_logger().warning(f"dropped a motor command: {err}", throttle_duration_sec=1.0)
+            self._warn_dropped(f"dropped a motor command: {err}")
             return
         # a command conflict (hexa_msgs_py.ownership): every motor gets 0 V, latched until ~/release_commands
         self.link.command(index, voltage if self.commands.owned(index) else 0.0, now_seconds(self))

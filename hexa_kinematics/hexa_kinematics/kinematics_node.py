@@ -29,7 +29,7 @@ from hexa_msgs_py.convert import (
     stamp_to_seconds,
 )
 from hexa_msgs_py.lockstep import LastAnswer
-from hexa_msgs_py.node import OK, WARN, Drops, declare_clock, diagnostic_array, now_seconds, run
+from hexa_msgs_py.node import OK, WARN, Drops, Throttle, declare_clock, diagnostic_array, now_seconds, run
 
 from .errors import ForwardKinematicsError
 from .kinematics_step import KinematicsStep
@@ -43,6 +43,8 @@ class KinematicsNode(Node):
         self.lockstep = declare_clock(self)
         self.core = KinematicsStep()
         self._drops = Drops(self)
+        self._warn_refused = Throttle(self.get_logger().warning, 1.0)
+        self._warn_fk = Throttle(self.get_logger().warning, 1.0)
         low, high = self.core.kin.geometry.limits.arm_angle   # the arms' mechanical stops
         self._range = (low - JOINT_READING_MARGIN, high + JOINT_READING_MARGIN)
         self._speed = JOINT_SPEED_MARGIN * load_motors().top_speed
@@ -71,8 +73,7 @@ class KinematicsNode(Node):
             return self._drops("pose reference", err)
         ref = self.core.reference(pose, stamp_to_seconds(msg.header.stamp))
         if ref is None or ref.refusal:
-            self.get_logger().warn(f"refused reference, holding the last valid one: {self.core.last_refusal}",
-                                   throttle_duration_sec=1.0)
+            self._warn_refused(f"refused reference, holding the last valid one: {self.core.last_refusal}")
             if ref is None:
                 return
         out = joints_to_msg(ref.position, msg.header.stamp, velocity=ref.velocity)
@@ -92,7 +93,7 @@ class KinematicsNode(Node):
         try:
             pose = self.core.current(theta)
         except ForwardKinematicsError as err:
-            self.get_logger().warn(str(err), throttle_duration_sec=1.0)
+            self._warn_fk(str(err))
             return
         out = pose_to_msg(pose, msg.header.stamp)
         self._fk_answer.store(stamp, out)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import faulthandler
 import sys
+import time
 from collections.abc import Callable
 
 import rclpy
@@ -17,7 +18,7 @@ from .lockstep import ClockParams
 from .params import declare
 
 __all__ = ["TEARDOWN_LIMIT", "TEARDOWN_STALL", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
-           "diagnostic_array", "now_seconds", "Drops", "OK", "WARN", "ERROR"]
+           "diagnostic_array", "now_seconds", "Drops", "Throttle", "OK", "WARN", "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 # [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr
@@ -48,6 +49,10 @@ def spin_until_signal(nodes: list[Node]) -> None:
     try:
         for node in nodes:
             executor.add_node(node)
+            # a line now, before the loop runs: rclpy's first log line in a process scans every loaded module
+            # (inspect.getframeinfo, to name the call site) for tens of ms, which would otherwise stall the loop
+            # at its first warning, e.g. the first dropped message
+            node.get_logger().info("spinning")
         while not stop.requested():
             executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -106,13 +111,32 @@ def now_seconds(node: Node) -> float:
     return node.get_clock().now().nanoseconds * 1e-9
 
 
+class Throttle:
+    """``log(text)`` at most once per ``period`` [s, monotonic]; the calls in between cost a clock read.
+
+    Instead of rclpy's ``throttle_duration_sec``, which identifies its call site (inspect.getframeinfo and
+    os.path.realpath) on every call, suppressed or not: hundreds of microseconds, more than a PID's whole step, paid
+    for each message a node drops.
+    """
+
+    def __init__(self, log: Callable[[str], object], period: float) -> None:
+        self._log, self.period = log, period
+        self._last = -float("inf")
+
+    def __call__(self, text: str) -> None:
+        now = time.monotonic()
+        if now - self._last >= self.period:
+            self._last = now
+            self._log(text)
+
+
 class Drops:
     """The input messages a node dropped: counted, warned about (throttled to one line a second, with the reason)
     and reported in its diagnostics (:meth:`values`). A dropped message changes nothing else.
     """
 
     def __init__(self, node: Node) -> None:
-        self._node = node
+        self._warn = Throttle(node.get_logger().warning, 1.0)
         self.count = 0
         self.by_input: dict[str, int] = {}
         self.last = ""
@@ -121,7 +145,7 @@ class Drops:
         self.count += 1
         self.by_input[what] = self.by_input.get(what, 0) + 1
         self.last = f"{what}: {err}"
-        self._node.get_logger().warning(f"dropped {self.last}", throttle_duration_sec=1.0)
+        self._warn(f"dropped {self.last}")
 
     def values(self) -> dict:
         """``dropped_messages`` (all), ``dropped_by_input`` ("what: n, ..."), ``last_dropped`` (with the reason)."""

@@ -83,6 +83,7 @@ class PlantNode(Node):
         self._drops = Drops(self)
         self._voltage_limit = load_motors().rated.voltage
         self._timed_out = [True] * 6
+        self._timeout_ticks = [0] * 6     # ticks each motor spent at 0 V by the command timeout, once commanded
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         if self._multibody:
             self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
@@ -153,6 +154,9 @@ class PlantNode(Node):
             return  # stopped until a reset; the diagnostics say why
         timeout = self.params.command_timeout
         self._timed_out = [t is None or now - t > timeout for t in self._last_command]
+        for i, t in enumerate(self._last_command):
+            if t is not None and self._timed_out[i]:
+                self._timeout_ticks[i] += 1
         applied = np.zeros(6) if self.commands.ownership.conflict else np.where(self._timed_out, 0.0, self._voltage)
         if self._simulate(applied):
             self._publish_state(seconds_to_stamp(self.plant.time if self.params.publish_clock else now))
@@ -263,7 +267,7 @@ class PlantNode(Node):
         if self.lockstep and self._fault:
             level, message = ERROR, self._fault
         values = {"backend": self.params.backend, "sim_time": f"{self.plant.time:.3f}",
-                  "timed_out": ",".join(off),
+                  "timed_out": ",".join(off), "timeout_ticks": self._timeout_ticks,
                   "applied_voltage": np.round(self._applied, 3).tolist()}
         values |= self._drops.values()
         if self.lockstep:
