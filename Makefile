@@ -43,6 +43,7 @@ bench: setup
 	$(PY) bench/bench_position.py
 	$(PY) bench/bench_contact.py
 	$(PY) bench/bench_graph.py
+	$(PY) bench/bench_graph.py --busy
 	$(PY) bench/bench_nodes.py
 	$(PY) bench/bench_lockstep.py
 	$(PY) bench/bench_bridge.py

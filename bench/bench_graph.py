@@ -5,13 +5,17 @@ A probe node receives the six states and /joint_states; the loop latency of a /j
 time from its stamp (the plant's tick time) to the arrival of the last of the six answers at the probe, an
 upper bound that includes the answer's own trip to the probe. Lost: /joint_states messages that some PID
 never answered. Run at each --rate (default 500 and 200 Hz: plant publish rate and PID rate) in process mode
-and in composed mode, while the sim graph tracks the helix.
+and in composed mode, while the sim graph tracks the helix; with --busy, a process spins on one core meanwhile.
+
+What a rate asks of the machine: the graph's CPU per tick at the lowest rate run, times the highest rate, against
+what the mode can have (two cores in processes; one in composed mode, a single Python process).
 """
 from __future__ import annotations
 
 import argparse
 import os
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -31,8 +35,9 @@ def _stamp(msg) -> int:
     return msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
 
 
-def loop_latency(probe: Probe, clock_offset: float) -> tuple[np.ndarray, int, int]:
-    """(latencies [s], state messages, lost) from the probe's records (the last 0.5 s are not judged).
+def loop_latency(probe: Probe, clock_offset: float) -> tuple[np.ndarray, int, int, float]:
+    """(latencies [s], state messages, lost, the span they came in [s]) from the probe's records (the last 0.5 s
+    are not judged).
 
     ``clock_offset`` = wall clock - monotonic clock [s], to compare arrival times with message stamps.
     """
@@ -49,7 +54,7 @@ def loop_latency(probe: Probe, clock_offset: float) -> tuple[np.ndarray, int, in
             lost += 1
         else:
             lat.append(max(got) + clock_offset - _stamp(msg) * 1e-9)
-    return np.array(lat), count, lost
+    return np.array(lat), count, lost, end - states[0][0]
 
 
 def measure(rate: float, composed: bool, seconds: float) -> dict:
@@ -67,31 +72,49 @@ def measure(rate: float, composed: bool, seconds: float) -> dict:
             cpu0, t0 = sum(cpu_seconds(p) for p in pids), time.monotonic()
             probe.clear()
             time.sleep(seconds)
-            lat, count, lost = loop_latency(probe, time.time() - time.monotonic())
+            lat, count, lost, span = loop_latency(probe, time.time() - time.monotonic())
             cpu = (sum(cpu_seconds(p) for p in pids) - cpu0) / (time.monotonic() - t0)
         finally:
             launcher.stop()
             probe.close()
     return {"median": np.median(lat), "p99": np.percentile(lat, 99), "count": count, "lost": lost, "cpu": cpu,
-            "rate": count / seconds}
+            "rate": count / span}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rate", type=float, nargs="+", default=[500.0, 200.0])
     parser.add_argument("--seconds", type=float, default=10.0)
+    parser.add_argument("--busy", action="store_true", help="keep one core busy meanwhile (a spinning process)")
     args = parser.parse_args()
     cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
                platform.processor())
-    print(f"\n## Node-graph loop latency ({cpu}, {os.cpu_count()} cores)\n")
-    print("| rate | mode | median | p99 | state messages | lost | achieved rate | CPU of the graph |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    for rate in args.rate:
-        for composed in (False, True):
-            r = measure(rate, composed, args.seconds)
-            print(f"| {rate:.0f} Hz | {'composed' if composed else 'processes'} | {r['median'] * 1e3:.2f} ms "
-                  f"| {r['p99'] * 1e3:.2f} ms | {r['count']} | {r['lost']} | {r['rate']:.0f} Hz "
-                  f"| {r['cpu'] * 100:.0f} % of one core |", flush=True)
+    load = "one core busy" if args.busy else "both cores otherwise idle"
+    print(f"\n## Node-graph loop latency ({cpu}, {os.cpu_count()} cores, {load})\n")
+    print("| rate | mode | median | p99 | state messages | lost | achieved rate | CPU of the graph | per tick |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if args.busy else None
+    per_tick = {}
+    try:
+        for rate in args.rate:
+            for composed in (False, True):
+                r = measure(rate, composed, args.seconds)
+                mode = "composed" if composed else "processes"
+                per_tick.setdefault(mode, {})[rate] = r["cpu"] / r["rate"]
+                print(f"| {rate:.0f} Hz | {mode} | {r['median'] * 1e3:.2f} ms | {r['p99'] * 1e3:.2f} ms | {r['count']} "
+                      f"| {r['lost']} | {r['rate']:.0f} Hz | {r['cpu'] * 100:.0f} % of one core "
+                      f"| {r['cpu'] / r['rate'] * 1e6:.0f} us |", flush=True)
+    finally:
+        if busy is not None:
+            busy.kill()
+            busy.wait()
+    low, high = min(args.rate), max(args.rate)
+    if low < high:
+        print()
+        for mode, cores in (("processes", 2), ("composed", 1)):
+            need = per_tick[mode][low] * high
+            print(f"{mode} at {high:.0f} Hz needs {need * 100:.0f} % of one core (its CPU per tick at {low:.0f} Hz); "
+                  f"it can have {cores * 100} %{' less the busy core' if args.busy and cores == 2 else ''}")
 
 
 if __name__ == "__main__":

@@ -7,8 +7,9 @@ encoders) and /plate/pose_desired (x_d); the tracking figure is the RMS of |x_c 
 Run once in each mode, back to back, on the same machine.
 
 The floor: rclpy's own cost per message, on a trivial node in a process of its own (the executor our nodes use),
-fed /joint_states-like messages (six joints) at 200 Hz by another process: one that only receives them, and one
-that answers each with a one-joint command (what a PID node does, without the PID).
+fed /joint_states-like messages (six joints) at 200 Hz by another process: one that only receives them, one that
+answers each with a one-joint command, and one with a PID node's messages without the PID: it also receives a
+six-joint reference at 200 Hz and publishes a diagnostics array at 1 Hz.
 """
 from __future__ import annotations
 
@@ -56,28 +57,39 @@ def measure(composed: bool, seconds: float) -> dict:
     return {"cpu": cpu, "rms": float(np.sqrt(np.mean(err ** 2))), "cycles": len(err)}
 
 
+ROLES = {"receive": "receives each state", "answer": "receives each state and answers with a command",
+         "pid": "a PID node's messages: also each reference, and diagnostics at 1 Hz"}
+
+
 def trivial_node(role: str, seconds: float) -> None:
-    """``feed``: publish six-joint JointStates at 200 Hz; ``receive`` / ``answer``: take them (and answer each with
-    a one-joint JointState); after a warm-up of 2 s, print this process's CPU share over ``seconds``.
+    """``feed``: publish six-joint JointStates at 200 Hz on a states and a reference topic; the ROLES: take them
+    (answer each state with a one-joint JointState; take the references, publish diagnostics); after a warm-up of
+    2 s, print this process's CPU share over ``seconds``.
     """
     import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
 
     from hexa_msgs_py import qos
-    from hexa_msgs_py.node import make_executor
+    from hexa_msgs_py.node import OK, diagnostic_array, make_executor
 
     rclpy.init()
     node = Node(f"floor_{role}")
     if role == "feed":
-        pub = node.create_publisher(JointState, "/floor/states", qos.STATE_QOS)
-        node.create_timer(0.005, lambda: pub.publish(JointState(name=list(names.JOINT_NAMES), position=[0.1] * 6,
-                                                                velocity=[0.0] * 6)))
+        pubs = [node.create_publisher(JointState, topic, qos.STATE_QOS) for topic in ("/floor/states", "/floor/ref")]
+        msg = JointState(name=list(names.JOINT_NAMES), position=[0.1] * 6, velocity=[0.0] * 6)
+        node.create_timer(0.005, lambda: [pub.publish(msg) for pub in pubs])
     else:
         out = node.create_publisher(JointState, "/floor/command", qos.COMMAND_QOS)
         answer = lambda m: out.publish(JointState(header=m.header, name=["motor_1"], effort=[1.0]))  # noqa: E731
-        node.create_subscription(JointState, "/floor/states", answer if role == "answer" else lambda m: None,
+        node.create_subscription(JointState, "/floor/states", lambda m: None if role == "receive" else answer(m),
                                  qos.STATE_QOS)
+        if role == "pid":
+            node.create_subscription(JointState, "/floor/ref", lambda m: None, qos.STATE_QOS)
+            diag = node.create_publisher(DiagnosticArray, "/floor/diagnostics", qos.STATE_QOS)
+            values = {f"key_{k}": k for k in range(15)}   # as many values as a PID node reports
+            node.create_timer(1.0, lambda: diag.publish(diagnostic_array(node, OK, "tracking", values)))
     executor = make_executor()
     executor.add_node(node)
 
@@ -97,7 +109,7 @@ def floor(seconds: float) -> dict[str, float]:
     import subprocess
 
     out = {}
-    for role in ("receive", "answer"):
+    for role in ROLES:
         feed = subprocess.Popen([sys.executable, __file__, "--role", "feed", "--seconds", str(seconds + 1.0)])
         try:
             run = subprocess.run([sys.executable, __file__, "--role", role, "--seconds", str(seconds)],
@@ -111,7 +123,7 @@ def floor(seconds: float) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=10.0, help="measured window [s]")
-    parser.add_argument("--role", choices=("feed", "receive", "answer"), help=argparse.SUPPRESS)
+    parser.add_argument("--role", choices=("feed", *ROLES), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.role:
         return trivial_node(args.role, args.seconds)
@@ -133,8 +145,7 @@ def main() -> None:
     print("\n| rclpy's floor: a trivial node at 200 Hz | share of one core | per message |")
     print("| --- | --- | --- |")
     for role, share in floor(args.seconds).items():
-        what = "receives each state" if role == "receive" else "receives each state and answers with a command"
-        print(f"| {what} | {share * 100:.1f} % | {share * 5e3:.0f} us |")
+        print(f"| {ROLES[role]} | {share * 100:.1f} % | {share * 5e3:.0f} us |")
 
 
 if __name__ == "__main__":
