@@ -24,7 +24,7 @@ __all__ = ["MessageError", "pose_fields", "fields_to_pose", "wire_pose", "pose_t
            "joints_to_msg", "msg_to_joints", "wrench_to_msg", "msg_to_wrench", "vector_to_msg", "msg_to_vector",
            "euler_to_quaternion", "quaternion_to_euler", "stamp_to_seconds", "seconds_to_stamp", "stamp_to_ns",
            "ns_to_stamp", "command_to_msg", "msg_to_command", "check_stamp", "STAMP_TOLERANCE",
-           "JOINT_READING_MARGIN", "JOINT_SPEED_MARGIN"]
+           "JOINT_READING_MARGIN", "JOINT_SPEED_MARGIN", "POSE_BOX_MARGIN", "plausible_pose_box"]
 
 #: [s] how far a message's stamp may be from the receiving node's clock (the hosts' clocks must agree better)
 STAMP_TOLERANCE = 1.0
@@ -33,6 +33,10 @@ STAMP_TOLERANCE = 1.0
 JOINT_READING_MARGIN = 0.1
 #: how many times the motors' top speed a joint velocity (measured or referenced) may reach: OUR CHOICE
 JOINT_SPEED_MARGIN = 2.0
+#: how far past geometry.yaml's workspace_box a plate pose, desired or measured, may lie, in the box's half-widths
+#: on each side (the box doubled about its centre): OUR CHOICE. The box is where the FK network was trained; the
+#: experiments' helix reaches 20 mm past it (x = -70 mm), while a plate above the base or far out is no pose at all
+POSE_BOX_MARGIN = 1.0
 _KNOWN_JOINTS = frozenset(JOINT_NAMES)
 
 
@@ -160,6 +164,13 @@ def pose_to_msg(pose, stamp: Time, frame_id: str = BASE_FRAME) -> PoseStamped:
     pos, ori = msg.pose.position, msg.pose.orientation
     pos.x, pos.y, pos.z, ori.x, ori.y, ori.z, ori.w = pose_fields(pose)
     return msg
+
+
+def plausible_pose_box(workspace_box) -> tuple[list[float], list[float]]:
+    """(low, high) (6,) each [m, rad]: ``workspace_box`` widened by POSE_BOX_MARGIN of its half-widths each side."""
+    low, high = (np.asarray(b, dtype=float) for b in workspace_box)
+    margin = POSE_BOX_MARGIN * (high - low) / 2.0
+    return (low - margin).tolist(), (high + margin).tolist()
 
 
 def msg_to_pose(msg: PoseStamped, frame_id: str = BASE_FRAME, box=None) -> np.ndarray:

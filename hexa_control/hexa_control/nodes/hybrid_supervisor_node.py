@@ -36,6 +36,7 @@ from hexa_msgs_py.convert import (
     check_stamp,
     msg_to_pose,
     msg_to_wrench,
+    plausible_pose_box,
     pose_to_msg,
     stamp_to_ns,
     stamp_to_seconds,
@@ -78,7 +79,7 @@ class HybridSupervisorNode(Node):
         ft = load_ft_sensor()
         # a reading beyond twice the sensor's nominal capacity is no measurement (OUR CHOICE of the margin)
         self._ft_limit = (2.0 * np.concatenate([ft.force_range, ft.torque_range])).tolist()
-        self._box = tuple(np.asarray(b, dtype=float).tolist() for b in kin.geometry.workspace_box)   # none outside
+        self._box = plausible_pose_box(kin.geometry.workspace_box)   # no pose, desired or measured, lies outside
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
