@@ -2,28 +2,36 @@
 PYTHON ?= python3.11
 VENV   := .venv
 PY     := $(VENV)/bin/python
-PKGS   := hexa_description hexa_kinematics hexa_control hexa_sim hexa_hw_bridge hexa_msgs_py
+PKGS   := hexa_description hexa_kinematics hexa_control hexa_sim hexa_hw_bridge hexa_msgs_py hexa_panel
 STAMP  := $(VENV)/.hexa-installed
+WEB    := hexa_panel/web
 export ROS_LOG_DIR ?= $(CURDIR)/.ros_log
 
 .PHONY: setup system test test-fast demo bench train-fk clean
 
 setup: system $(STAMP)
 
-# What the tests need from the system: iproute2's `ip` (the two-host test's network namespaces). Installed only
+# What the tests need from the system: iproute2's `ip` (the two-host test's network namespaces), Debian's
+# Chromium (the panel's browser tests, driven by playwright) and npm (the panel's plotting library). Installed only
 # when missing (apt needs root, as CI runs).
 system:
 	@command -v ip >/dev/null || (apt-get update -qq && apt-get install -y -qq iproute2)
+	@command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)
+	@command -v npm >/dev/null || (apt-get update -qq && apt-get install -y -qq npm)
 
 # Idempotent: the venv is made once; requirements and the editable packages are (re)installed only when
 # requirements.txt or a package's setup.py / package.xml changed since the last install.
-$(STAMP): requirements.txt $(foreach p,$(PKGS),$(p)/setup.py $(p)/package.xml)
+$(STAMP): requirements.txt $(foreach p,$(PKGS),$(p)/setup.py $(p)/package.xml) $(WEB)/node_modules/.package-lock.json
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade "pip==26.3"
 	$(PY) -m pip install --quiet -r requirements.txt
 	$(PY) -m pip install --quiet --no-deps --config-settings editable_mode=compat $(foreach p,$(PKGS),-e $(p))
 	$(PY) tools/warm_caches.py
 	touch $(STAMP)
+
+# The panel's plotting library, from the npm registry as its lockfile pins it (hexa_panel's setup.py copies it in)
+$(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
+	npm ci --prefix $(WEB) --no-audit --no-fund
 
 # The graph tests measure timing; they run in a pytest process of their own, because the CLI tests leave
 # background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one process).
@@ -45,6 +53,7 @@ bench: setup
 	$(PY) bench/bench_graph.py
 	$(PY) bench/bench_graph.py --busy
 	$(PY) bench/bench_nodes.py
+	$(PY) bench/bench_panel.py
 	$(PY) bench/bench_lockstep.py
 	$(PY) bench/bench_bridge.py
 

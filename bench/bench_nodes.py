@@ -14,6 +14,7 @@ six-joint reference at 200 Hz and publishes a diagnostics array at 1 Hz.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import sys
@@ -33,15 +34,21 @@ from hexa_msgs_py.probe import Probe  # noqa: E402
 START_DELAY = 2.5   # [s] the trajectory's hold before the helix (sim_params.yaml)
 
 
-def measure(composed: bool, seconds: float) -> dict:
-    """{"cpu": {process: share of one core}, "rms": tracking RMS [m], "cycles": plate poses in the window}."""
-    with tempfile.TemporaryDirectory() as tmp:
+def measure(composed: bool, seconds: float, viewers=None, **graph) -> dict:
+    """{"cpu": {process: share of one core}, "rms": tracking RMS [m], "cycles": plate poses in the window}.
+
+    ``graph``: more sim_graph arguments; ``viewers``: a context manager entered once the graph runs, before the
+    window (what watches the graph meanwhile, e.g. the panel in a browser).
+    """
+    with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
         graph = sim_graph(Path(tmp), backend="pybullet", clock="wall",
-                          hexa_trajectory={"turns": 3.0, "start_delay": START_DELAY})
+                          hexa_trajectory={"turns": 3.0, "start_delay": START_DELAY}, **graph)
         probe = Probe({names.PLATE_POSE: PoseStamped, names.POSE_DESIRED: PoseStamped})
         launcher = start(graph, composed)
         try:
             assert probe.wait_for(names.POSE_DESIRED, 1, timeout=60), "\n".join(launcher.lines[-30:])
+            if viewers is not None:
+                stack.enter_context(viewers)
             t_first = last_stamp(probe, names.POSE_DESIRED)
             t0 = t_first + START_DELAY + 1.0   # one second into the helix
             assert wait_until(lambda: last_stamp(probe, names.PLATE_POSE) >= t0, 60.0)

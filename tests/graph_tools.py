@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import time
 from pathlib import Path
 
@@ -26,19 +27,25 @@ __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_an
            "wait_until"]
 
 
-def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", **parameters) -> Graph:
+def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", panel: bool = False,
+              foxglove: bool = False, **parameters) -> Graph:
     """The shipped sim graph on ``backend`` and ``clock`` with ``parameters`` ({node: {name: value}}) on top of its
-    params file.
+    params file; without the operator panel unless ``panel`` (its port is one per machine, and the control tests
+    measure the graph without it), with the Foxglove node if ``foxglove``.
 
     The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
     """
-    return override(load_graph("sim", {"backend": backend, "clock": clock}), tmp_path, parameters, drop)
+    graph = load_graph("sim", {"backend": backend, "clock": clock, "panel": str(panel).lower(),
+                               "foxglove": str(foxglove).lower()})
+    return override(graph, tmp_path, parameters, drop)
 
 
-def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), **parameters) -> Graph:
-    """The shipped hw graph on the emulator's tty ``link``, with ``parameters`` on top, without ``drop``."""
+def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), panel: bool = False, **parameters) -> Graph:
+    """The shipped hw graph on the emulator's tty ``link``, with ``parameters`` on top, without ``drop``; the panel
+    as in :func:`sim_graph`.
+    """
     directory.mkdir(parents=True, exist_ok=True)
-    return override(load_graph("hw", {"port": str(link)}), directory, parameters, drop)
+    return override(load_graph("hw", {"port": str(link), "panel": str(panel).lower()}), directory, parameters, drop)
 
 
 def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
@@ -130,3 +137,10 @@ def wait_until(predicate, timeout: float, step: float = 0.05) -> float | None:
             return time.monotonic() - t0
         time.sleep(step)
     return None
+
+
+def free_port() -> int:
+    """A TCP port free on loopback now (for a server a test starts)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]

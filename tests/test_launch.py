@@ -17,7 +17,9 @@ from hexa_msgs_py.graph import GraphError, load_graph
 def test_sim_graph_loads():
     graph = load_graph("sim")
     assert [n.name for n in graph.nodes] == ["hexa_plant", "hexa_kinematics"] + [
-        f"motor_{i}_pid" for i in range(1, 7)] + ["hexa_supervisor", "hexa_trajectory"]
+        f"motor_{i}_pid" for i in range(1, 7)] + ["hexa_supervisor", "hexa_trajectory", "hexa_panel"]
+    # a node's `if`: the panel only with panel:=true
+    assert "hexa_panel" not in [n.name for n in load_graph("sim", {"panel": "false"}).nodes]
     args = graph.nodes[2].ros_args(graph.params_file)
     assert args[:3] == ["--ros-args", "-r", "__node:=motor_1_pid"]
     assert "motor_index:=1" in args
@@ -28,6 +30,7 @@ def test_sim_graph_loads():
     ("nodes: [{package: hexa_sim, executable: nope, name: x}]", "has no executable 'nope'"),
     ("nodes: [{package: not_a_package, executable: x, name: x}]", "is not installed"),
     ("nodes: [{package: hexa_sim, executable: plant_node}]", "nodes\\[0\\]"),
+    ("nodes: [{package: hexa_sim, executable: plant_node, name: x, if: maybe}]", "'if' must be true or false"),
     ("nodes: [{package: hexa_sim, executable: plant_node, name: a}, "
      "{package: hexa_sim, executable: plant_node, name: a}]", "unique"),
     ("nodes: [{package: hexa_sim, executable: plant_node, name: a, parameters: {x: $(arg y)}}]", "arg y"),

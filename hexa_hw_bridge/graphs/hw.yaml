@@ -4,6 +4,8 @@
 # and pass theirs with a params file.
 arguments:
   port: /dev/ttyUSB0
+  panel: true           # the operator panel (hexa_panel) on http://127.0.0.1:8080/
+  foxglove: false       # the Foxglove app's view (hexa_foxglove) on ws://127.0.0.1:8765
 params_file: hw_params.yaml
 nodes:
   - {package: hexa_hw_bridge, executable: bridge_node, name: hexa_bridge, parameters: {port: $(arg port)}}
@@ -16,3 +18,5 @@ nodes:
   - {package: hexa_control, executable: motor_pid_node, name: motor_6_pid, parameters: {motor_index: 6}}
   - {package: hexa_control, executable: hybrid_supervisor_node, name: hexa_supervisor}
   - {package: hexa_control, executable: trajectory_node, name: hexa_trajectory}
+  - {package: hexa_panel, executable: panel_node, name: hexa_panel, if: $(arg panel)}
+  - {package: hexa_panel, executable: foxglove_node, name: hexa_foxglove, if: $(arg foxglove)}

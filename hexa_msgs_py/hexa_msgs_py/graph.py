@@ -12,6 +12,7 @@ Schema (see hexa_sim/graphs/sim.yaml)::
         parameters: {key: value}         # optional, override the params file (-p key:=value)
         remappings: {from: to}           # optional (-r from:=to)
         respawn: false                   # optional; respawn_delay: 1.0
+        if: $(arg panel)                 # optional, as in ros2 launch: the node runs only when true
 
 A graph is found by name in the ``graphs/`` folder of any hexa package (source checkout or colcon share).
 """
@@ -28,7 +29,8 @@ import yaml
 __all__ = ["NodeEntry", "Graph", "GraphError", "load_graph", "find_graph", "resolve_entry_point", "override",
            "dump_graph", "node_parameters", "PACKAGES"]
 
-PACKAGES = ("hexa_sim", "hexa_kinematics", "hexa_control", "hexa_hw_bridge", "hexa_msgs_py", "hexa_description")
+PACKAGES = ("hexa_sim", "hexa_kinematics", "hexa_control", "hexa_hw_bridge", "hexa_msgs_py", "hexa_description",
+            "hexa_panel")
 
 
 class GraphError(ValueError):
@@ -132,6 +134,12 @@ def load_graph(name: str, overrides: dict[str, str] | None = None) -> Graph:
     doc = _substitute({k: v for k, v in doc.items() if k != "arguments"}, args)
     nodes = []
     for k, item in enumerate(doc.get("nodes") or []):
+        item = dict(item)
+        condition = item.pop("if", True)
+        if not isinstance(condition, bool):
+            raise GraphError(f"{path.name}: nodes[{k}]: 'if' must be true or false, got {condition!r}")
+        if not condition:
+            continue
         try:
             entry = NodeEntry(**item)
         except TypeError as exc:

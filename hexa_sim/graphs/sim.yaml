@@ -6,6 +6,8 @@ arguments:
   backend: pybullet      # motor_model: six independent motors of eq. (24), no contact (fast tests)
   clock: lockstep
   real_time_factor: 1.0  # lockstep: at most this fast; 0 = as fast as the graph answers
+  panel: true           # the operator panel (hexa_panel) on http://127.0.0.1:8080/
+  foxglove: false       # the Foxglove app's view (hexa_foxglove) on ws://127.0.0.1:8765
 params_file: sim_params.yaml
 nodes:
   - {package: hexa_sim, executable: plant_node, name: hexa_plant,
@@ -19,3 +21,5 @@ nodes:
   - {package: hexa_control, executable: motor_pid_node, name: motor_6_pid, parameters: {motor_index: 6, clock: $(arg clock)}}
   - {package: hexa_control, executable: hybrid_supervisor_node, name: hexa_supervisor, parameters: {clock: $(arg clock)}}
   - {package: hexa_control, executable: trajectory_node, name: hexa_trajectory, parameters: {clock: $(arg clock)}}
+  - {package: hexa_panel, executable: panel_node, name: hexa_panel, if: $(arg panel)}
+  - {package: hexa_panel, executable: foxglove_node, name: hexa_foxglove, if: $(arg foxglove)}

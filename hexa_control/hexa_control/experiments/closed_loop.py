@@ -50,7 +50,8 @@ def experiment_graph(directory: Path, parameters: dict[str, dict], backend: str 
     ``parameters`` ({node: {name: value}}) on top of its params file (written into ``directory``): what an
     experiment runs, in process (:class:`ClosedLoop`) or launched.
     """
-    graph = load_graph("sim", {"backend": backend, "clock": "lockstep", "real_time_factor": "0.0"})
+    graph = load_graph("sim", {"backend": backend, "clock": "lockstep", "real_time_factor": "0.0",
+                                "panel": "false"})
     return override(graph, directory, parameters)
 
 

@@ -66,7 +66,7 @@ def hw_contact_graph(directory: Path, link: Path, params: dict, baud: int = 1152
     params = {node: dict(values) for node, values in params.items() if node != "hexa_plant"}
     params["hexa_supervisor"]["trial_origin"] = "first_desired"
     params["hexa_bridge"] = {"baud": baud}
-    return override(load_graph("hw", {"port": str(link)}), directory, params)
+    return override(load_graph("hw", {"port": str(link), "panel": "false"}), directory, params)
 
 
 def hw_setup(setup: ContactSetup) -> ContactSetup:

@@ -54,7 +54,7 @@ def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]
     """Launch the sim graph headless for one helix period; return the RMS plate error [m] after 1 s of motion of
     the FK of the encoders (what the controllers see) and of the simulator's true plate pose.
     """
-    graph = load_graph("sim")
+    graph = load_graph("sim", {"panel": "false"})   # the helix measured without the panel's load
     traj = yaml.safe_load(graph.params_file.read_text())["hexa_trajectory"]["ros__parameters"]
     traj.update(turns=1.0, start_delay=start_delay)
     probe = Probe({names.PLATE_POSE: PoseStamped, names.POSE_DESIRED: PoseStamped,

@@ -1,0 +1,291 @@
+"""The operator panel against the running graphs, through its WebSocket as the page uses it (hexa_panel): the live
+values stream and change, SET ZERO POINT tares the wrench, a parameter is set and refused by the node's own
+validation, learning makes an iteration row, e-stop stops the motors on the hw graph, and off loopback every
+command needs the token.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+
+import aiohttp
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from graph_tools import EmulatorProcess, assert_clean_exit, bridge_values, free_port, hw_graph, sim_graph, start
+from rclpy.parameter_client import AsyncParameterClient
+from sensor_msgs.msg import JointState
+
+from hexa_description import load_geometry, load_motors
+from hexa_msgs_py import names
+from hexa_msgs_py.probe import Probe
+
+pytestmark = [pytest.mark.slow, pytest.mark.graph]
+
+CHROMIUM = "/usr/bin/chromium"   # Debian's (make setup installs it)
+
+# what the page must carry for automated checks (the issue's table; param-motor_1_pid-kp is built from the
+# parameter list the node sends, checked in the browser test)
+TEST_IDS = ("joint-angles", "plate-pose", "ft-wrench", "state", "btn-zero-ft", "btn-start-learning",
+            "btn-stop-learning", "btn-estop", "param-apply", "message")
+
+
+class Page:
+    """A WebSocket client of the panel, as its page: the states it received, and requests with their replies."""
+
+    def __init__(self, ws) -> None:
+        self.ws, self.states, self.refusals, self._id = ws, [], [], 0
+        self._replies: dict[int, asyncio.Future] = {}
+        self._reader = asyncio.ensure_future(self._read())
+
+    async def _read(self) -> None:
+        async for msg in self.ws:
+            m = json.loads(msg.data)
+            if m["type"] == "state":
+                m["received"] = time.monotonic()
+                self.states.append(m)
+            elif m["type"] in ("reply", "parameters") and m["id"] in self._replies:
+                self._replies.pop(m["id"]).set_result(m)
+            elif m["type"] == "reply" and m["id"] == 0:   # a message the panel could not read
+                self.refusals.append(m)
+
+    async def ask(self, request: dict, token: str = "") -> dict:
+        self._id += 1
+        future = asyncio.get_running_loop().create_future()
+        self._replies[self._id] = future
+        await self.ws.send_str(json.dumps(request | {"id": self._id, "token": token}))
+        return await asyncio.wait_for(future, 15.0)
+
+    async def states_over(self, seconds: float) -> list[dict]:
+        t0 = time.monotonic()
+        await asyncio.sleep(seconds)
+        return [s for s in self.states if s["received"] >= t0]
+
+
+async def open_page(session, port: int, host: str = "127.0.0.1", timeout: float = 60.0) -> Page:
+    """The page's WebSocket, once the panel listens (its node starts with the graph)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            ws = await session.ws_connect(f"http://{host}:{port}/ws", origin=f"http://{host}:{port}")
+            break
+        except aiohttp.ClientConnectorError:
+            assert time.monotonic() < deadline, f"the panel never listened on {host}:{port}"
+            await asyncio.sleep(0.5)
+    hello = json.loads((await ws.receive()).data)
+    assert hello["type"] == "hello"
+    return Page(ws)
+
+
+async def wait_for_state(page: Page, ready, timeout: float = 60.0) -> dict:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if page.states and ready(page.states[-1]):
+            return page.states[-1]
+        await asyncio.sleep(0.1)
+    raise AssertionError(f"no such state within {timeout} s; last: {page.states[-1] if page.states else None}")
+
+
+def get_parameter(probe: Probe, node: str, name: str):
+    client = AsyncParameterClient(probe.node, node)
+    assert client.wait_for_services(timeout_sec=10.0)
+    future = client.get_parameters([name])
+    deadline = time.monotonic() + 10.0
+    while not future.done() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return future.result().values[0].double_value
+
+
+def numbers(page, test_id: str) -> np.ndarray:
+    """The numbers an element of the page shows as text."""
+    text = page.get_by_test_id(test_id).inner_text().split()
+    return np.array([float(v) for v in text]) if text and text != ["-"] else np.array([])
+
+
+def sample(page, test_id: str, seconds: float, every: float = 0.05) -> np.ndarray:
+    rows, t_end = [], time.monotonic() + seconds
+    while time.monotonic() < t_end:
+        values = numbers(page, test_id)
+        if values.size:
+            rows.append(values)
+        time.sleep(every)
+    return np.array(rows)
+
+
+def reply_after(page, click) -> str:
+    """The message element's text once it changed after ``click()``."""
+    page.evaluate("document.querySelector('[data-testid=message]').textContent = ''")
+    click()
+    page.wait_for_function("document.querySelector('[data-testid=message]').textContent !== ''", timeout=15000)
+    return page.get_by_test_id("message").inner_text()
+
+
+def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
+    """Headless Chromium (Debian's, through playwright) on the panel of the running sim graph (PyBullet: its F/T
+    sensor reads the tool's weight, which the tare removes; the helix starts after 15 s of hold).
+    """
+    from playwright.sync_api import sync_playwright
+
+    port = free_port()
+    graph = sim_graph(tmp_path, backend="pybullet", clock="wall", panel=True, hexa_panel={"port": port},
+                      hexa_trajectory={"start_delay": 15.0})
+    probe = Probe({})
+    launcher = start(graph)
+    out = {}
+    try:
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM)
+            page = browser.new_page(viewport={"width": 1600, "height": 1000})
+            deadline = time.monotonic() + 60.0
+            while True:
+                try:
+                    page.goto(f"http://127.0.0.1:{port}/")
+                    break
+                except Exception:   # noqa: BLE001  (the panel not listening yet)
+                    assert time.monotonic() < deadline, "the panel never served its page"
+                    time.sleep(0.5)
+            out["ids"] = [tid for tid in TEST_IDS if page.get_by_test_id(tid).count() != 1]
+            page.wait_for_function("document.querySelector('[data-testid=ft-wrench]').textContent.length > 2",
+                                   timeout=60000)
+            page.get_by_test_id("param-motor_1_pid-kp").wait_for(timeout=30000)
+            for _ in range(10):   # the tare at rest: the arms still for 1 s (the PIDs lift the plate home first)
+                if np.ptp(sample(page, "joint-angles", 1.0), axis=0).max() == 0.0:
+                    break
+            out["before_tare"] = sample(page, "ft-wrench", 1.0)
+            out["tare"] = reply_after(page, page.get_by_test_id("btn-zero-ft").click)
+            time.sleep(0.5)
+            out["after_tare"] = sample(page, "ft-wrench", 1.0)
+            kp = get_parameter(probe, "/motor_1_pid", "kp")
+            out["kp"] = round(kp * 1.05, 6)
+            page.get_by_test_id("param-motor_1_pid-kp").fill(str(out["kp"]))
+            out["set"] = reply_after(page, page.get_by_test_id("param-apply").click)
+            out["kp_read"] = get_parameter(probe, "/motor_1_pid", "kp")
+            page.get_by_test_id("param-motor_1_pid-kp").fill("-1")
+            out["refused"] = reply_after(page, page.get_by_test_id("param-apply").click)
+            out["kp_after_refusal"] = get_parameter(probe, "/motor_1_pid", "kp")
+            out["start"] = reply_after(page, page.get_by_test_id("btn-start-learning").click)
+            time.sleep(1.0)
+            out["stop"] = reply_after(page, page.get_by_test_id("btn-stop-learning").click)
+            page.wait_for_function("document.querySelectorAll('#iterations tbody tr').length > 0", timeout=10000)
+            out["rows"] = page.locator("#iterations tbody tr").count()
+            out["estop_sim"] = reply_after(page, page.get_by_test_id("btn-estop").click)
+            out["state"] = page.get_by_test_id("state").inner_text()
+            for _ in range(15):   # 2 s windows until the helix moves the arms (it starts 15 s after the graph)
+                out["moving"] = sample(page, "joint-angles", 2.0)
+                if np.ptp(out["moving"], axis=0).max() > 0.01:
+                    break
+            out["moving_wrench"] = sample(page, "ft-wrench", 2.0)
+            browser.close()
+    finally:
+        codes = launcher.stop()
+        probe.close()
+    assert_clean_exit(launcher, codes)
+    assert not out["ids"], f"test ids missing or repeated: {out['ids']}"
+    # SET ZERO POINT: the tool's weight before, ~0 after (mean over 1 s, each force axis within 0.05 N)
+    assert "tare" in out["tare"] or "zero" in out["tare"].lower(), out["tare"]
+    weight = load_geometry().inertia.tool.mass * 9.81     # what the sensor carries below it [N]
+    assert np.abs(out["before_tare"][:, :3].mean(axis=0)).max() > 0.5 * weight, (out["before_tare"].mean(axis=0),
+                                                                                  weight)
+    assert np.abs(out["after_tare"][:, :3].mean(axis=0)).max() <= 0.05, out["after_tare"].mean(axis=0)
+    # a valid kp is taken (read back by an outside client); kp = -1 is refused with the node's own reason
+    assert out["kp_read"] == out["kp"], (out["set"], out["kp_read"])
+    assert "refused" in out["refused"] and "out of range" in out["refused"], out["refused"]   # rclpy's, by the spec
+    assert out["kp_after_refusal"] == out["kp"]
+    # start/stop learning: an iteration row
+    assert "started" in out["start"] and out["rows"] >= 1, (out["start"], out["stop"], out["rows"])
+    # the sim graph has no e-stop: said, not pretended
+    assert "not available" in out["estop_sim"], out["estop_sim"]
+    assert "/motor_1_pid" in out["state"] and "/hexa_supervisor" in out["state"]
+    # the angles and the wrench change over 2 s of the helix
+    assert np.ptp(out["moving"], axis=0).max() > 0.01, np.ptp(out["moving"], axis=0)
+    assert np.ptp(out["moving_wrench"], axis=0).max() > 0.0
+
+
+def test_estop_on_the_hw_graph_stops_the_motors(tmp_path):
+    """The e-stop through the panel, on the hw graph with the board emulator (its motor models) tracking the helix:
+    the board latches it (its state on /diagnostics) and the arms, moving before, stand still after.
+    """
+    port = free_port()
+    emulator = EmulatorProcess(tmp_path / "tty")
+    probe = Probe({names.JOINT_STATES: JointState, names.DIAGNOSTICS: DiagnosticArray})
+    try:
+        launcher = start(hw_graph(tmp_path / "hw", emulator.link, panel=True, hexa_panel={"port": port},
+                                  hexa_trajectory={"start_delay": 1.0}))
+        try:
+            async def scenario() -> dict:
+                async with aiohttp.ClientSession() as session:
+                    page = await open_page(session, port)
+                    angles = lambda since: np.array([m.position for t, m in probe.take(names.JOINT_STATES)  # noqa
+                                                     if t >= since])
+                    deadline = time.monotonic() + 60.0
+                    while time.monotonic() < deadline:   # until the helix moves the arms
+                        recent = angles(time.monotonic() - 1.0)
+                        if len(recent) > 50 and np.ptp(recent, axis=0).max() > 0.02:
+                            break
+                        await asyncio.sleep(0.2)
+                    out = {"before": np.ptp(angles(time.monotonic() - 1.0), axis=0)}
+                    out["reply"] = await page.ask({"op": "action", "action": "estop"})
+                    t_stop = time.monotonic()
+                    await asyncio.sleep(1.5)
+                    out["after"] = np.ptp(angles(t_stop + 0.3), axis=0)
+                    out["states"] = [v.get("board_state") for v in bridge_values(probe)]
+                    await page.ws.close()
+                    return out
+
+            out = asyncio.run(scenario())
+        finally:
+            codes = launcher.stop()
+    finally:
+        emulator.stop()
+        probe.close()
+    assert_clean_exit(launcher, codes)
+    assert out["reply"]["ok"], out["reply"]
+    assert out["before"].max() > 0.02, out["before"]
+    count = load_motors().encoder_resolution
+    assert out["after"].max() <= count + 1e-12, (out["after"], count)   # within one encoder count
+    assert "estop" in out["states"], out["states"]
+
+
+def test_off_loopback_every_command_needs_the_token(tmp_path):
+    port = free_port()
+    graph = sim_graph(tmp_path, panel=True, hexa_panel={"port": port, "host": "0.0.0.0", "token": "s3cret-token"},
+                      hexa_trajectory={"start_delay": 60.0})
+    launcher = start(graph)
+    try:
+        async def scenario() -> dict:
+            out = {}
+            async with aiohttp.ClientSession() as session:
+                page = await open_page(session, port)
+                try:
+                    await session.ws_connect(f"http://127.0.0.1:{port}/ws", origin="http://attacker.example")
+                    out["foreign_origin"] = "connected"
+                except aiohttp.WSServerHandshakeError as err:
+                    out["foreign_origin"] = err.status
+                await wait_for_state(page, lambda s: s["joints"] is not None)
+                commands = [{"op": "action", "action": a} for a in ("zero_ft", "start_learning", "stop_learning",
+                                                                    "reset_learning", "reset_collision", "home")]
+                commands.append({"op": "set_parameter", "node": "/motor_1_pid", "name": "kp", "value": 1.0})
+                out["without"] = [await page.ask(c) for c in commands]
+                out["wrong"] = [await page.ask(c, token="guess") for c in commands]
+                out["read"] = await page.ask({"op": "list_parameters"})
+                out["with"] = await page.ask({"op": "action", "action": "reset_learning"}, token="s3cret-token")
+                for bad in (b"\x00\xff", "{", '{"op": "action"}'):   # malformed: refused, the socket stays open
+                    await (page.ws.send_bytes(bad) if isinstance(bad, bytes) else page.ws.send_str(bad))
+                await asyncio.sleep(1.0)
+                out["refusals"] = list(page.refusals)
+                out["after_malformed"] = await page.ask({"op": "list_parameters"})
+                await page.ws.close()
+            return out
+
+        out = asyncio.run(scenario())
+    finally:
+        codes = launcher.stop()
+    assert_clean_exit(launcher, codes)
+    assert out["foreign_origin"] == 403
+    assert all(not r["ok"] and "needs the panel's token" in r["message"] for r in out["without"] + out["wrong"]), \
+        out["without"] + out["wrong"]
+    assert "/motor_1_pid" in out["read"]["nodes"]
+    assert out["with"]["ok"], out["with"]
+    assert [r["message"].split(":")[0] for r in out["refusals"]] == ["refused"] * 3, out["refusals"]
+    assert "/motor_1_pid" in out["after_malformed"]["nodes"]
