@@ -80,7 +80,8 @@ class NaiveIK:
         return theta
 
 
-def numpy_vectorised_ik(kin: HexaKinematics, poses: np.ndarray) -> np.ndarray:
+def numpy_closure(kin: HexaKinematics, poses: np.ndarray) -> tuple[np.ndarray, ...]:
+    """R (n, 3, 3), A (n, 6, 3) and eq. (6)'s a, b, c (n, 6) of a batch of poses, vectorised in numpy."""
     g = kin.geometry
     R = Rotation.from_euler("ZYX", poses[:, 3:]).as_matrix()
     A = poses[:, None, :3] + np.einsum("nrc,ic->nir", R, g.plate_joints)
@@ -88,7 +89,12 @@ def numpy_vectorised_ik(kin: HexaKinematics, poses: np.ndarray) -> np.ndarray:
     l, h, lam = g.arm_lengths, g.rod_lengths, g.arm_angles
     a = (h ** 2 - l ** 2 - np.einsum("nij,nij->ni", d, d)) / (2 * l)
     b = np.cos(lam) * d[..., 0] - np.sin(lam) * d[..., 1]
-    c = -d[..., 2]
+    return R, A, a, b, -d[..., 2]
+
+
+def numpy_vectorised_ik(kin: HexaKinematics, poses: np.ndarray) -> np.ndarray:
+    """The closure alone (eq. 7), without any check."""
+    _, _, a, b, c = numpy_closure(kin, poses)
     sq = np.sqrt(b * b + c * c - a * a)
     return np.arctan2(a * c + b * sq, a * b - c * sq)
 
@@ -99,13 +105,8 @@ def numpy_vectorised_checked_ik(kin: HexaKinematics, poses: np.ndarray) -> tuple
     for the checked batch IK.
     """
     g = kin.geometry
-    R = Rotation.from_euler("ZYX", poses[:, 3:]).as_matrix()
-    A = poses[:, None, :3] + np.einsum("nrc,ic->nir", R, g.plate_joints)
-    d = g.base_joints - A
-    l, h, lam = g.arm_lengths, g.rod_lengths, g.arm_angles
-    a = (h ** 2 - l ** 2 - np.einsum("nij,nij->ni", d, d)) / (2 * l)
-    b = np.cos(lam) * d[..., 0] - np.sin(lam) * d[..., 1]
-    c = -d[..., 2]
+    R, A, a, b, c = numpy_closure(kin, poses)
+    l, lam = g.arm_lengths, g.arm_angles
     with np.errstate(invalid="ignore"):
         ok = np.abs(a) / np.sqrt(b * b + c * c) <= 1
         sq = np.sqrt(b * b + c * c - a * a)

@@ -16,6 +16,14 @@ MAX_ITERATIONS = 200   # learning iterations kept for the table (Figs. 22-24 hav
 _PID_KEYS = ("mode", "phase", "loop", "settled", "command_V")
 
 
+def _converted(convert, msg):
+    """``convert(msg)``, or None (shown as not known) for a message it refuses."""
+    try:
+        return convert(msg)
+    except MessageError:
+        return None
+
+
 def _rounded(values, digits: int = 6) -> list[float] | None:
     return None if values is None else [round(float(v), digits) for v in values]
 
@@ -30,34 +38,19 @@ class LiveState:
         self.received = 0
 
     def on_joints(self, msg) -> None:
-        self.joints = self._joints(msg)
+        self.joints = _converted(lambda m: msg_to_joints(m)[0], msg)
 
     def on_reference(self, msg) -> None:
-        self.reference = self._joints(msg)
-
-    def _joints(self, msg):
-        try:
-            return msg_to_joints(msg)[0]
-        except MessageError:
-            return None
+        self.reference = _converted(lambda m: msg_to_joints(m)[0], msg)
 
     def on_pose(self, msg) -> None:
-        self.pose = self._pose(msg)
+        self.pose = _converted(msg_to_pose, msg)
 
     def on_desired(self, msg) -> None:
-        self.desired = self._pose(msg)
-
-    def _pose(self, msg):
-        try:
-            return msg_to_pose(msg)
-        except MessageError:
-            return None
+        self.desired = _converted(msg_to_pose, msg)
 
     def on_wrench(self, msg) -> None:
-        try:
-            self.wrench = msg_to_wrench(msg)
-        except MessageError:
-            self.wrench = None
+        self.wrench = _converted(msg_to_wrench, msg)
 
     def on_diagnostics(self, msg) -> None:
         for s in msg.status:
