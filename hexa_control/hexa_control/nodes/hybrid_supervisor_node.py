@@ -55,6 +55,8 @@ from ..supervisor_runtime import SupervisorNodeParams, SupervisorRuntime, impeda
 
 __all__ = ["HybridSupervisorNode", "main"]
 
+FT_DISCOVERY = 2.0   # [s] how long a tare waits for the F/T service to be discovered before it is refused
+
 HOLD_PERIOD = 0.05      # [s] without a fresh x_r the last one is republished this often (the PIDs time out at 0.5 s)
 IMPEDANCE_PERIOD = 0.05  # [s] ~/impedance at most this often (state for plots and bags, not for control)
 
@@ -275,7 +277,8 @@ class HybridSupervisorNode(Node):
 
     def _zero_ft(self, _request, response):
         service = self.node_params.ft_service
-        if not self._ft_client.service_is_ready():
+        # a graph just started: its plant's or bridge's service may not be discovered yet (FT_DISCOVERY)
+        if not self._ft_client.wait_for_service(timeout_sec=FT_DISCOVERY):
             response.success = False
             response.message = f"{service} is not offered (no plant or bridge with an F/T sensor)"
             return response
