@@ -74,6 +74,8 @@ function send(request) {
 
 function renderParameters(nodes) {
   const root = $("parameters");
+  // what the operator typed and has not applied survives a refresh of the list
+  const typed = new Map([...root.querySelectorAll("input.dirty")].map((i) => [i.dataset.testid, i.value]));
   root.innerHTML = "";
   for (const [node, params] of Object.entries(nodes)) {
     const table = document.createElement("table");
@@ -92,6 +94,10 @@ function renderParameters(nodes) {
       input.dataset.name = p.name;
       input.dataset.type = p.type;
       input.addEventListener("input", () => input.classList.add("dirty"));
+      if (typed.has(input.dataset.testid)) {
+        input.value = typed.get(input.dataset.testid);
+        input.classList.add("dirty");
+      }
       tr.insertCell().appendChild(input);
     }
     root.appendChild(table);
