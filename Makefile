@@ -2,12 +2,12 @@
 PYTHON ?= python3.11
 VENV   := .venv
 PY     := $(VENV)/bin/python
-PKGS   := hexa_description hexa_kinematics hexa_control hexa_sim hexa_hw_bridge hexa_msgs_py hexa_panel
+PKGS   := hexa_description hexa_kinematics hexa_control hexa_sim hexa_hw_bridge hexa_msgs_py hexa_cli hexa_panel
 STAMP  := $(VENV)/.hexa-installed
 WEB    := hexa_panel/web
 export ROS_LOG_DIR ?= $(CURDIR)/.ros_log
 
-.PHONY: setup system test test-fast demo bench train-fk clean
+.PHONY: setup system test test-fast demo bench docs train-fk clean
 
 setup: system $(STAMP)
 
@@ -36,8 +36,8 @@ $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 # The graph tests measure timing; they run in a pytest process of their own, because the CLI tests leave
 # background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one process).
 test: setup
-	$(PY) -m pytest -m "not graph"
-	$(PY) -m pytest -m graph
+	$(PY) -m pytest -m "not graph" --durations=10
+	$(PY) -m pytest -m graph --durations=15
 
 test-fast: setup
 	$(PY) -m pytest -m "not slow"
@@ -49,6 +49,7 @@ bench: setup
 	$(PY) bench/bench_kinematics.py
 	$(PY) bench/bench_plant.py
 	$(PY) bench/bench_position.py
+	$(PY) bench/bench_calibration.py
 	$(PY) bench/bench_contact.py
 	$(PY) bench/bench_graph.py
 	$(PY) bench/bench_graph.py --busy
@@ -56,6 +57,10 @@ bench: setup
 	$(PY) bench/bench_panel.py
 	$(PY) bench/bench_lockstep.py
 	$(PY) bench/bench_bridge.py
+
+# docs/interfaces.md from the nodes' own declarations (tests/test_interface_reference.py checks it)
+docs: setup
+	$(PY) -m hexa_cli.reference docs/interfaces.md
 
 train-fk: setup
 	$(PY) -m hexa_kinematics.train_fk

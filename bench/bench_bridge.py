@@ -25,12 +25,12 @@ from diagnostic_msgs.msg import DiagnosticArray
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from graph_tools import EmulatorProcess, bridge_values, cpu_seconds, hw_graph, start  # noqa: E402
 
+from hexa_cli.probe import Probe  # noqa: E402
 from hexa_hw_bridge import protocol as p  # noqa: E402
 from hexa_hw_bridge.link import BoardLink  # noqa: E402
 from hexa_hw_bridge.realtime import set_fifo  # noqa: E402
 from hexa_hw_bridge.supervision import BridgeParams  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
-from hexa_msgs_py.probe import Probe  # noqa: E402
 
 BAUDS = (115200, 1_000_000)
 STATUS_RATE = 10.0   # [Hz] (board.BoardConfig.status_rate_hz)

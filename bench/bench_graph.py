@@ -27,8 +27,8 @@ from sensor_msgs.msg import JointState
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from graph_tools import cpu_seconds, sim_graph, start  # noqa: E402
 
+from hexa_cli.probe import Probe  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
-from hexa_msgs_py.probe import Probe  # noqa: E402
 
 
 def _stamp(msg) -> int:

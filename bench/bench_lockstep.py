@@ -18,10 +18,10 @@ from sensor_msgs.msg import JointState
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from graph_tools import sim_graph, start, wait_until  # noqa: E402
 
+from hexa_cli.probe import Probe  # noqa: E402
 from hexa_control.experiments.closed_loop import ClosedLoop  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.convert import stamp_to_seconds  # noqa: E402
-from hexa_msgs_py.probe import Probe  # noqa: E402
 
 
 def graph_rtf(graph, composed: bool, seconds: float) -> float:

@@ -28,8 +28,8 @@ from geometry_msgs.msg import PoseStamped
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from graph_tools import cpu_seconds, last_stamp, sim_graph, start, tracking_error, wait_until  # noqa: E402
 
+from hexa_cli.probe import Probe  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
-from hexa_msgs_py.probe import Probe  # noqa: E402
 
 START_DELAY = 2.5   # [s] the trajectory's hold before the helix (sim_params.yaml)
 

@@ -15,16 +15,15 @@ import os
 import platform
 import sys
 import threading
-import time
 from pathlib import Path
 
 import aiohttp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_nodes import measure  # noqa: E402
-from graph_tools import free_port  # noqa: E402
 
-CHROMIUM = "/usr/bin/chromium"
+from hexa_msgs_py.ports import free_port  # noqa: E402
+from hexa_panel.browser import open_panel  # noqa: E402
 
 
 def foxglove_client(port: int, stop: threading.Event, received: list) -> None:
@@ -55,31 +54,15 @@ def foxglove_client(port: int, stop: threading.Event, received: list) -> None:
 @contextlib.contextmanager
 def watching(panel_port: int, foxglove_port: int, received: list):
     """The panel open in headless Chromium, and a Foxglove client on every channel."""
-    from playwright.sync_api import sync_playwright
-
     stop = threading.Event()
     fox = threading.Thread(target=foxglove_client, args=(foxglove_port, stop, received), daemon=True)
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM)
-        page = browser.new_page()
-        deadline = time.monotonic() + 60.0
-        while True:
-            try:
-                page.goto(f"http://127.0.0.1:{panel_port}/")
-                break
-            except Exception:   # noqa: BLE001  (not listening yet)
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.5)
-        page.wait_for_function("document.querySelector('[data-testid=joint-angles]').textContent.length > 2",
-                               timeout=60000)
+    with open_panel(panel_port) as page:
         fox.start()
         try:
             yield page
         finally:
             stop.set()
             fox.join(5.0)
-            browser.close()
 
 
 def main() -> None:

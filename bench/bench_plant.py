@@ -2,7 +2,7 @@
 F/T and closure readout every step, and the step cost by phase (motor model, physics, readout).
 
 Run in-process, no ROS. Each configuration is timed five times over 2000 steps after 500 warm-up steps at 3 V on
-all motors; the best run is the figure (this VM varies up to 2x between runs).
+all motors; the best run is the figure (the host's speed can vary up to 2x between runs).
 """
 from __future__ import annotations
 

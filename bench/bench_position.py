@@ -2,7 +2,7 @@
 helix, 9 s of robot time plus 0.5 s hold and 0.5 s tail) per PID mode in-process (the lockstep sim graph in one
 process) and through the launched lockstep graph (the figure includes the graph's start-up).
 
-In-process runs are timed three times, the best is the figure (this VM varies up to 2x between runs); the graph
+In-process runs are timed three times, the best is the figure (the host's speed varies up to 2x between runs); the graph
 run once per mode.
 """
 from __future__ import annotations

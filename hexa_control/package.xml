@@ -10,6 +10,7 @@
   <exec_depend>hexa_description</exec_depend>
   <exec_depend>hexa_kinematics</exec_depend>
   <exec_depend>hexa_msgs_py</exec_depend>
+  <exec_depend>hexa_cli</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
@@ -20,13 +21,14 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
-  <!-- python-control (tuning) from pip, pinned in requirements.txt, as rosbags is for hexa_msgs_py -->
+  <!-- python-control (tuning) from pip, pinned in requirements.txt, as rosbags is for hexa_cli -->
   <exec_depend>python3-control-pip</exec_depend>
 
   <!-- The offline experiments (hexa_control.experiments: the studies, the report, the demo) run the simulator
        and draw figures; the control core and its nodes import neither (tests/test_imports.py), so installing the
        nodes on a robot PC pulls in no PyBullet. `hexa experiment` says so when hexa_sim is missing. -->
   <test_depend>hexa_sim</test_depend>
+  <test_depend>hexa_panel</test_depend>
   <test_depend>python3-matplotlib</test_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -3,7 +3,7 @@
 <package format="3">
   <name>hexa_msgs_py</name>
   <version>0.1.0</version>
-  <description>The Hexa stack's ROS 2 interface (topic names, QoS, message conversions, parameters) and the hexa CLI.</description>
+  <description>The Hexa stack's ROS 2 interface: topic names, QoS, frames, message conversions, parameter specs, the lockstep schedule and the node runner.</description>
   <maintainer email="hexa@example.org">hexa maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -17,7 +17,6 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

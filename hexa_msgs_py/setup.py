@@ -16,5 +16,4 @@ setup(
     maintainer_email="hexa@example.org",
     description=open("package.xml").read().split("<description>")[1].split("</description>")[0],
     license="Apache-2.0",
-    entry_points={"console_scripts": ["hexa = hexa_msgs_py.cli.main:main"]},
 )

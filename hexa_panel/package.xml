@@ -23,6 +23,8 @@
 
   <test_depend>python3-pytest</test_depend>
 
+  <test_depend>hexa_cli</test_depend>
+
   <export>
     <build_type>ament_python</build_type>
   </export>

@@ -10,6 +10,7 @@
   <exec_depend>hexa_description</exec_depend>
   <exec_depend>hexa_kinematics</exec_depend>
   <exec_depend>hexa_msgs_py</exec_depend>
+  <exec_depend>hexa_cli</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

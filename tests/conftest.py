@@ -31,3 +31,16 @@ def kin(geometry):
     from hexa_kinematics import HexaKinematics
 
     return HexaKinematics(geometry)
+
+
+@pytest.fixture
+def hexa(capsys):
+    """``hexa(*argv) -> (exit code, stdout, stderr)``: the ``hexa`` command run in this process, as from a shell."""
+    from hexa_cli.main import main
+
+    def run(*argv: str) -> tuple[int, str, str]:
+        capsys.readouterr()
+        code = main(list(argv))
+        out, err = capsys.readouterr()
+        return code, out, err
+    return run

@@ -5,26 +5,26 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
 import time
 from pathlib import Path
 
 import numpy as np
 
+from hexa_cli.graph import Graph, load_graph, override
+from hexa_cli.launch import Launcher
+from hexa_cli.probe import Probe
 from hexa_control.experiments.report import joint_series as joints
 from hexa_control.experiments.report import pose_series as poses
 from hexa_control.experiments.report import resample
 from hexa_hw_bridge.emulator_process import EmulatorProcess
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import stamp_to_seconds
-from hexa_msgs_py.graph import Graph, load_graph, override
 from hexa_msgs_py.node import TEARDOWN_STALL
-from hexa_msgs_py.probe import Probe
+from hexa_msgs_py.ports import free_port
 
 __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "bridge_values", "kill_and_wait_for_zero_volts", "start",
            "assert_clean_exit", "last_stamp", "poses", "joints", "tracking_error", "cpu_seconds",
-           "wait_until"]
+           "wait_until", "wait_in_graph_time", "free_port"]
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", panel: bool = False,
@@ -51,7 +51,7 @@ def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), panel: boo
 def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
     """SIGKILL PID ``node`` once ``topic`` (JointState, effort = voltages [V]) drives motor ``k``; asserts that motor
     ``k`` then goes to 0 V and stays there over ``settle`` s while the others are driven in half of the messages at
-    least (a stall of this VM over the timeout cuts them all); returns how long after the kill motor ``k`` was
+    least (a stall of the host over the timeout cuts them all); returns how long after the kill motor ``k`` was
     still driven: the stamp of the last message driving it, less the kill's time [s] (a process stall that
     publishes nothing drives nothing, so it does not count; a command judged fresh too late does).
     """
@@ -96,7 +96,7 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
 
     One exception, printed and not failed: a node ended by the launcher's SIGTERM after its own teardown dumped a
     stall (hexa_msgs_py.node.TEARDOWN_STALL): it had stopped as asked and hung in rclpy's C++ teardown, a library
-    fault seen 3 times in two full runs of the graph tests (README "Tests").
+    fault seen 3 times in two full runs of the graph tests (docs/testing.md).
     """
     bad = dict(launcher.exits) | {label: code for label, code in codes.items() if code != 0}
     lines = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")] for label in bad}
@@ -109,9 +109,27 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
                                for label, code in bad.items())
 
 
-def last_stamp(probe: Probe, topic: str = names.JOINT_STATES) -> float:
-    """The newest stamp [s] ``probe`` received on ``topic`` (-inf before the first)."""
-    return max((stamp_to_seconds(m.header.stamp) for _, m in probe.take(topic)), default=-np.inf)
+def last_stamp(probe: Probe, topic: str = names.JOINT_STATES, recent: int = 50) -> float:
+    """The newest stamp [s] among the last ``recent`` messages ``probe`` received on ``topic`` (-inf before the
+    first; only the recent ones, so that polling it does not cost the test's process more as the run goes on).
+    """
+    return max((stamp_to_seconds(m.header.stamp) for _, m in probe.take(topic)[-recent:]), default=-np.inf)
+
+
+def wait_in_graph_time(predicate, probe: Probe, deadline: float, topic: str = names.JOINT_STATES,
+                       timeout: float = 300.0) -> bool:
+    """Poll ``predicate()`` until it holds (True), or until the graph's time, the newest stamp on ``topic``, passed
+    ``deadline`` [s] without it (False; ``timeout`` [s] of wall time at most). In lockstep the graph's time runs
+    slower than the wall's on a loaded host, and a wall-clock timeout would judge the host's load.
+    """
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if predicate():
+            return True
+        if last_stamp(probe, topic) > deadline:
+            return bool(predicate())
+        time.sleep(0.05)
+    return False
 
 
 def tracking_error(actual, desired, t_from: float, t_to: float) -> np.ndarray:
@@ -139,8 +157,3 @@ def wait_until(predicate, timeout: float, step: float = 0.05) -> float | None:
     return None
 
 
-def free_port() -> int:
-    """A TCP port free on loopback now (for a server a test starts)."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]

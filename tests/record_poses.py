@@ -12,9 +12,9 @@ import time
 import numpy as np
 from geometry_msgs.msg import PoseStamped
 
+from hexa_cli.probe import Probe
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import msg_to_pose, stamp_to_seconds
-from hexa_msgs_py.probe import Probe
 
 
 def main(out: str, seconds: float) -> None:

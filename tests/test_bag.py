@@ -9,6 +9,7 @@ from __future__ import annotations
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -27,15 +28,15 @@ from rosbags.interfaces import QosDurability, QosHistory, QosReliability
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 
-from hexa_msgs_py.cli._ros import RosSession, ros_session
-from hexa_msgs_py.cli.bag import PLAY_DEPTH, BagRecorder, bag_info, play_bag, playback_qos
-from hexa_msgs_py.cli.main import main as hexa_main
+from hexa_cli._ros import RosSession, ros_session
+from hexa_cli.bag import PLAY_DEPTH, BagRecorder, bag_info, play_bag, playback_qos
+from hexa_cli.main import main as hexa_main
 from hexa_msgs_py.qos import CLOCK_QOS, STATE_QOS
 
 N = 100          # messages per topic
 RATE = 100.0     # [Hz] of the source
 TOPICS = ["/bag/x", "/bag/joint_states"]
-HEXA = [sys.executable, "-m", "hexa_msgs_py.cli.main"]  # the hexa command
+HEXA = [sys.executable, "-m", "hexa_cli.main"]  # the hexa command
 DISCOVERY = 10.0  # [s] generous: on a loaded 2-core box a new participant can take seconds to be discovered
 TAP_QOS = QoSProfile(depth=1000)  # reliable; deep enough that a starved test thread (a loaded box) drops nothing
 
@@ -235,6 +236,24 @@ def test_play_topics_and_clock(recorded, sink):
     assert len(times) >= 5 and times == sorted(times)  # ~50 in 0.5 s; best effort, depth 1: a slow sink loses some
     # bag time of the wall time each tick went out: a tick published late (a loaded box) shows a later time
     assert info.start <= times[0] < info.start + 200_000_000 and times[-1] <= info.end + 200_000_000
+
+
+def test_play_loop_starts_again_until_stopped(recorded, sink):
+    """--loop: the bag again from its start, each pass the same messages in the same order, until stopped (here
+    once the sink has half of the third pass).
+    """
+    _, got = sink
+    stop = threading.Event()
+    watcher = threading.Thread(target=lambda: wait_until(lambda: len(got["/bag/x"]) >= 2 * N + N // 2, 60.0)
+                               and stop.set(), daemon=True)
+    watcher.start()
+    counts = play_bag(recorded[0], topics=["bag/x"], rate=4.0, loop=True, stop=stop, wait_for_subscribers=DISCOVERY)
+    watcher.join(1.0)
+    sent = [raw for _, raw in read_bag(recorded[0])["/bag/x"]]
+    assert 2 * N + N // 2 <= counts["/bag/x"] < 3 * N, counts
+    assert wait_until(lambda: len(got["/bag/x"]) == counts["/bag/x"], 5.0) is not None
+    received = [raw for _, raw in got["/bag/x"]]
+    assert received[:2 * N] == sent + sent and received[2 * N:] == sent[:len(received) - 2 * N]
 
 
 def test_play_errors(recorded):

@@ -62,6 +62,33 @@ def test_handshake_then_commands_move_the_motors():
     assert len([m for m in host.received if isinstance(m, p.Feedback)]) == pytest.approx(0.7 * 200, abs=3)
 
 
+def test_the_encoders_follow_eq_24_integrated_independently():
+    """3 V on every motor from rest at HOME, through the protocol (Hello, Enable, a Command every 5 ms): each
+    Feedback's counts are eq. (24) integrated by scipy's solve_ivp (not the motor model's exact discretisation),
+    quantised by the encoder: within one count (a command lands within one physics step).
+    """
+    from scipy.integrate import solve_ivp
+
+    host = Host()
+    host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())
+    host.run(0.5, command=(3000,) * 6)
+    motors = load_motors()
+    feedback = [m for m in host.received if isinstance(m, p.Feedback)]
+    t = np.array([m.time_us for m in feedback]) * 1e-6
+    counts = np.array([m.counts for m in feedback])
+    assert len(t) >= 95 and t[-1] > 0.45
+    worst = 0
+    for k, m in enumerate(motors.motors):
+        def eq_24(_t, x, a=m.model.a, b=m.model.b, c=m.model.c):   # theta'' + a theta' + b theta = c V
+            return [x[1], c * 3.0 - a * x[1] - b * x[0]]
+
+        sol = solve_ivp(eq_24, (0.0, t[-1]), [HOME[k], 0.0], t_eval=t, rtol=1e-10, atol=1e-12)
+        expected = np.rint(sol.y[0] / motors.encoder_resolution)
+        worst = max(worst, int(np.abs(counts[:, k] - expected).max()))
+    assert worst <= 1, worst
+    assert np.all(counts[-1] - counts[0] > 200)   # it moved: about 1.5 rad in 0.5 s
+
+
 def test_watchdog_turns_the_motors_off_and_latches_until_enable():
     host = Host(BoardConfig(watchdog=0.05))
     host.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), p.Enable())

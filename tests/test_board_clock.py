@@ -21,7 +21,7 @@ def feed(clock: BoardClock, board_us: np.ndarray, received: np.ndarray) -> tuple
 @settings(deadline=None, max_examples=50)
 @given(offset=st.floats(-2e9, 2e9), seed=st.integers(0, 2 ** 32 - 1), start_us=st.integers(0, WRAP - 1))
 def test_stamps_follow_the_board_not_the_delays(offset, seed, start_us):
-    """Delays of 1 ms plus an exponential 4 ms (this VM's scheduling), across a wrap of the board time: every stamp
+    """Delays of 1 ms plus an exponential 4 ms (a loaded host's scheduling), over a wrap of the board time: every stamp
     lies between the board instant plus the least delay and its receive time, and 95 % of the steps are the
     board's period to the microsecond (the others are a new least delay: a step shorter, never longer).
     """

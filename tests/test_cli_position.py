@@ -11,6 +11,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import Stores, get_typestore
 
+from hexa_cli.main import main as hexa_main
 from hexa_control.experiments.motor_experiments import PlantIO
 from hexa_control.experiments.position_study import StudyConfig
 from hexa_control.pid import PidParams
@@ -18,7 +19,6 @@ from hexa_control.sysid import record_sweep
 from hexa_control.tuning import tune
 from hexa_description import load_motors
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.main import main as hexa_main
 from hexa_msgs_py.convert import command_to_msg, joints_to_msg
 from hexa_sim.plant import HexaPlant, PlantConfig
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 
 import pytest
 import yaml
@@ -16,25 +16,15 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from hexa_msgs_py.cli._ros import RosSession, ros_session
-from hexa_msgs_py.cli.main import main as hexa_main
-from hexa_msgs_py.cli.param import parse_parameter_value
-from hexa_msgs_py.cli.topic import message_to_dict, set_message_fields
+from hexa_cli._ros import RosSession, ros_session
+from hexa_cli.param import parse_parameter_value
+from hexa_cli.topic import message_to_dict, set_message_fields
 from hexa_msgs_py.qos import STATE_QOS
+
+pytestmark = pytest.mark.slow   # about 30 s: each command is a new DDS participant that discovers the graph
 
 RATE = 100.0  # [Hz] of the test publishers
 DISCOVERY = 10.0  # [s] generous: on a loaded 2-core box a new participant can take seconds to be discovered
-
-
-@pytest.fixture
-def hexa(capsys) -> Callable[..., tuple[int, str, str]]:
-    """``hexa(*argv) -> (exit code, stdout, stderr)``, in this process."""
-    def run(*argv: str) -> tuple[int, str, str]:
-        capsys.readouterr()
-        code = hexa_main(list(argv))
-        out, err = capsys.readouterr()
-        return code, out, err
-    return run
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ from scipy import signal
 from scipy.spatial.transform import Rotation
 
 from hexa_control.pid import Pid, PidParams
-from hexa_control.trajectory import Helix, HelixParams, PointToPoint, validate
+from hexa_control.trajectory import Helix, HelixParams, PointToPoint, Schedule, TrajectoryParams, validate
 from hexa_description import load_motors
 from hexa_msgs_py.spec import check
 from hexa_sim.motor_model import MotorBank, quantise
@@ -91,10 +91,15 @@ def test_pid_gain_change_is_bumpless():
 
 
 def test_pid_no_derivative_kick_on_a_reference_step():
-    pid = Pid(gains(kd=5.0, ki=0.0, kff=0.0))
+    """The derivative acts on the measurement: a 0.1 rad reference step with the measurement still gives kp * 0.1
+    (1.45 V, well inside the 12 V clamp). A PID that differentiated the error would add kd times the filtered step
+    rate (5 V s/rad * 0.059 * 100 rad/s = 30 V here) and hit the clamp.
+    """
+    pid = Pid(gains(kp=14.5, kd=5.0, ki=0.0, kff=0.0))
     pid.update(0.0, 0.0, 1e-3)
-    u = pid.update(1.0, 0.0, 1e-3)
-    assert u == pytest.approx(14.5 * 1.0 if 14.5 < 12 else 12.0)
+    u = pid.update(0.1, 0.0, 1e-3)
+    assert abs(u) < pid.params.voltage_limit
+    assert u == pytest.approx(14.5 * 0.1, abs=1e-12)
 
 
 def test_pid_refuses_bad_inputs():
@@ -134,6 +139,41 @@ def test_validate_names_the_time_of_leaving_the_workspace(kin):
     assert kin.check_workspace(away.sample(t - 0.01)[0][0]).ok
     with pytest.raises(ValueError, match="6 numbers per pose"):
         PointToPoint(home, [0.0] * 7, 1.0)
+
+
+def test_a_run_goes_home_first_then_plays_its_path_from_rest(kin):
+    """A run asked while x_d holds another pose: a move home in one segment, then the path; continuous in pose and
+    at rest at the junction (both pieces start and end at rest); the touch goes touch_depth down and comes back.
+    """
+    home = np.array(kin.geometry.home_pose)
+    params, helix = TrajectoryParams(segment_time=1.5, touch_depth=0.01), HelixParams()
+    held = home + [0.004, -0.003, -0.008, 0.0, 0.0, 0.0]
+    for kind, path_duration in (("helix", Helix(home, helix).duration), ("touch", 3 * 1.5)):
+        schedule = params.run(kind, held, helix, kin)
+        path = schedule.path
+        assert path.duration == pytest.approx(1.5 + path_duration)
+        (start, at_home, after), rates = path.sample([0.0, 1.5, 1.5 + 1e-6])
+        np.testing.assert_allclose(start, held, atol=1e-12)
+        np.testing.assert_allclose(at_home, home, atol=1e-12)
+        assert np.abs(after - at_home).max() < 1e-8
+        np.testing.assert_allclose(rates, 0.0, atol=1e-5)
+        schedule.start(10.0)
+        assert not schedule.done(10.0 + path.duration - 0.01) and schedule.done(10.0 + path.duration)
+    touch = params.run("touch", home, helix, kin).path   # from home: no move first
+    poses, _ = touch.sample(np.linspace(0.0, touch.duration, 901))
+    assert touch.duration == pytest.approx(4.5)
+    assert poses[:, 2].min() == pytest.approx(home[2] - 0.01, abs=1e-12)
+    np.testing.assert_allclose(poses[-1], home, atol=1e-12)
+    np.testing.assert_allclose(poses[:, [0, 1, 3, 4, 5]], np.tile(home[[0, 1, 3, 4, 5]], (901, 1)), atol=1e-12)
+    with pytest.raises(ValueError, match="unknown run"):
+        params.run("dance", home, helix, kin)
+    with pytest.raises(ValueError, match="leaves the workspace"):
+        params.run("touch", home + [0.0, 0.0, -0.2, 0.0, 0.0, 0.0], helix, kin)
+    assert not Schedule(touch, 0.0).done(1e9)   # never started
+    waiting = TrajectoryParams(autostart=False).schedule(helix, kin)   # holds home, ready for a run at once
+    waiting.start(3.0)
+    assert waiting.done(3.0)
+    np.testing.assert_allclose(waiting.pose(50.0), home, atol=0.0)
 
 
 def test_spec_check():
@@ -196,7 +236,7 @@ def test_a_timed_out_reference_holds_the_angle_measured_then():
     from hexa_control.motor_controller import TIMED_OUT, MotorController
 
     motors = load_motors()
-    ctrl = MotorController.from_values({"motor_index": 1, "reference_timeout": 0.1}, motors)
+    ctrl = MotorController.from_values({"motor_index": 1, "input_timeout": 0.1}, motors)
     ctrl.set_reference(0.5, 0.0, 0.0, 0.0)
     assert ctrl.step(0.005, 0.5, 0.005) is not None and ctrl.status == "tracking"
     held = ctrl.step(0.2, 0.52, 0.2)            # 0.2 s later: timed out at 0.52 rad
@@ -210,8 +250,38 @@ def test_a_timed_out_reference_holds_the_angle_measured_then():
 def test_without_hold_on_timeout_a_timed_out_reference_stops_the_commands():
     from hexa_control.motor_controller import MotorController
 
-    ctrl = MotorController.from_values({"motor_index": 1, "reference_timeout": 0.1, "hold_on_timeout": False},
+    ctrl = MotorController.from_values({"motor_index": 1, "input_timeout": 0.1, "hold_on_timeout": False},
                                        load_motors())
     ctrl.set_reference(0.5, 0.0, 0.0, 0.0)
     assert ctrl.step(0.005, 0.5, 0.005) is not None
     assert ctrl.step(0.2, 0.52, 0.2) is None and "not commanding" in ctrl.status
+
+
+def test_hold_at_start_holds_the_first_measured_angle_until_a_reference():
+    """Before any reference the loop holds the first angle it measured (drives the arm back toward it from either
+    side); without hold_at_start it does not command at all.
+    """
+    from hexa_control.motor_controller import HOLDING, MotorController
+
+    motors = load_motors()
+    ctrl = MotorController.from_values({"motor_index": 1}, motors)
+    assert ctrl.step(0.0, 0.40, 0.0) == pytest.approx(0.0, abs=1e-12) and ctrl.status == HOLDING
+    below, above = ctrl.step(0.005, 0.39, 0.005), ctrl.step(0.010, 0.41, 0.010)   # the arm sags, then overshoots
+    assert below > 0.0 > above and ctrl.status == HOLDING
+    ctrl.set_reference(0.6, 0.0, 0.012, 0.012)
+    assert ctrl.step(0.015, 0.41, 0.015) > 0.0 and ctrl.status == "tracking"
+    idle = MotorController.from_values({"motor_index": 1, "hold_at_start": False}, motors)
+    assert idle.step(0.0, 0.40, 0.0) is None and idle.step(0.005, 0.39, 0.005) is None
+
+
+@pytest.mark.parametrize("cutoff", [5.0, 50.0])
+def test_the_measured_velocity_low_pass_has_the_derivative_cutoff(cutoff):
+    """A 1 rad/s ramp of the measurement from rest, kd alone (u = -kd theta_dot_f): theta_dot_f follows the first-
+    order low-pass of cut-off ``derivative_cutoff_hz``, exactly discretised: v (1 - (1 - dt / (dt + tau))^n).
+    """
+    dt, tau = 1e-3, 1.0 / (2.0 * math.pi * cutoff)
+    pid = Pid(gains(kp=0.0, ki=0.0, kd=1.0, kff=0.0, derivative_cutoff_hz=cutoff))
+    out = [pid.update(0.0, k * dt, dt) for k in range(41)]
+    n = np.arange(41)
+    expected = -(1.0 - (1.0 - dt / (dt + tau)) ** n)
+    np.testing.assert_allclose(out, expected, atol=1e-12)

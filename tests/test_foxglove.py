@@ -18,10 +18,10 @@ from rosbags.typesys import Stores, get_typestore
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState
 
+from hexa_cli.probe import Probe
 from hexa_description.paths import urdf_path
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
-from hexa_msgs_py.probe import Probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -30,11 +30,12 @@ MESSAGE_DATA, FETCH_ASSET_RESPONSE = 0x01, 0x04   # server binary opcodes of the
 
 def test_foxglove_sees_the_graph(tmp_path):
     port = free_port()
-    graph = sim_graph(tmp_path, foxglove=True, hexa_foxglove={"port": port, "max_rate_hz": 0.0},
+    graph = sim_graph(tmp_path, foxglove=True, hexa_foxglove={"port": port, "rate_hz": 100.0},
                       hexa_trajectory={"start_delay": 1.0})
     probe = Probe({names.JOINT_STATES: JointState})
     launcher = start(graph)
     try:
+        assert probe.wait_for(names.JOINT_STATES, 1, timeout=60.0), "no joint states"
         async def scenario() -> dict:
             out = {"messages": {}, "text": []}
             async with aiohttp.ClientSession() as session:
@@ -78,7 +79,15 @@ def test_foxglove_sees_the_graph(tmp_path):
             return out
 
         out = asyncio.run(scenario())
-        seen = {m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec: m for _, m in probe.take(names.JOINT_STATES)}
+        # the node forwards the newest sample, which the probe (a Python executor, deep queue, on the same loaded
+        # cores) may not have taken yet: wait until it has the last one Foxglove delivered
+        last = deserialize_message(out["messages"][1][-1], JointState).header.stamp
+        deadline = time.monotonic() + 10.0
+        while True:
+            seen = {stamp_ns(m.header.stamp): m for _, m in probe.take(names.JOINT_STATES)}
+            if stamp_ns(last) in seen or time.monotonic() > deadline:
+                break
+            time.sleep(0.1)
     finally:
         codes = launcher.stop()
         probe.close()
@@ -94,9 +103,12 @@ def test_foxglove_sees_the_graph(tmp_path):
     # /joint_states over Foxglove decodes to what the rclpy subscriber received, message for message
     decoded = [deserialize_message(b, JointState) for b in out["messages"][1]]
     assert len(decoded) > 100
+    # judged from the probe's first message on (its reliable reader may be matched later than the node's)
+    decoded = [m for m in decoded if stamp_ns(m.header.stamp) >= min(seen)]
+    assert len(decoded) > 100
     matched = 0
     for m in decoded:
-        twin = seen.get(m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec)
+        twin = seen.get(stamp_ns(m.header.stamp))
         if twin is not None:
             matched += 1
             assert list(m.name) == list(twin.name) and list(m.position) == list(twin.position)
@@ -111,7 +123,7 @@ def test_foxglove_sees_the_graph(tmp_path):
     typestore = get_typestore(Stores.ROS2_JAZZY)
     kin = HexaKinematics()
     tfs = [typestore.deserialize_cdr(b, "tf2_msgs/msg/TFMessage") for b in out["messages"][2]]
-    assert len(tfs) >= 40, len(tfs)          # 20 Hz over 3 s
+    assert len(tfs) >= 40, len(tfs)          # 100 Hz over 3 s, of which at least 20 Hz
     worst_closure = worst_fk = 0.0
     for tf in tfs[-5:]:
         frames = {t.child_frame_id: t for t in tf.transforms}
@@ -124,10 +136,14 @@ def test_foxglove_sees_the_graph(tmp_path):
             a_i = plate_t + plate_r.apply(np.array(kin.geometry.plate_joints[i]))
             worst_closure = max(worst_closure, float(np.linalg.norm(end - a_i)))
         stamp = tf.transforms[0].header.stamp
-        twin = seen[stamp.sec * 10 ** 9 + stamp.nanosec]
+        twin = seen[stamp_ns(stamp)]
         fk = kin.forward([twin.position[list(twin.name).index(n)] for n in names.JOINT_NAMES])
         worst_fk = max(worst_fk, float(np.abs(plate_t - fk[:3]).max()))
     assert worst_closure <= 1e-9 and worst_fk <= 1e-9, (worst_closure, worst_fk)
+
+
+def stamp_ns(stamp) -> int:
+    return stamp.sec * 10 ** 9 + stamp.nanosec
 
 
 def in_base(frames: dict, child: str) -> tuple[np.ndarray, Rotation]:

@@ -17,6 +17,8 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
+from hexa_cli.bag import BagRecorder
+from hexa_cli.probe import Probe
 from hexa_control.experiments.closed_loop import ClosedLoop
 from hexa_control.experiments.contact_experiment import TouchTrial, run_ilc
 from hexa_control.experiments.contact_graph import run_contact_graph
@@ -24,9 +26,7 @@ from hexa_control.ilc import IlcParams
 from hexa_control.supervisor_runtime import iteration_values
 from hexa_description import load_geometry
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.bag import BagRecorder
 from hexa_msgs_py.convert import msg_to_pose, stamp_to_ns
-from hexa_msgs_py.probe import Probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -109,40 +109,46 @@ def runner_trace(graph, seconds: float = RUN) -> dict[str, dict[int, np.ndarray]
 @pytest.mark.parametrize("task", ["helix", "contact"])
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
 def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):
+    """What crosses DDS equals the in-process runner's trace, bit for bit. The contact trial in processes runs with
+    both cores busy (two spinning processes beside the graph) and is recorded to a bag too: in lockstep the host's
+    load shows in nothing that is computed, and the bag holds the same values.
+    """
     graph = lockstep_graph(tmp_path, task)
     local = runner_trace(graph)
-    through_dds = run_graph(graph, composed)
+    busy = task == "contact" and not composed
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2 if busy else 0)]
+    try:
+        through_dds = run_graph(graph, composed, bag=tmp_path / "bag" if busy else None)
+    finally:
+        for b in burners:
+            b.kill()
+            b.wait()
     for topic, values in local.items():
         assert_identical(through_dds[topic], values, f"{topic} ({task}, {'composed' if composed else 'processes'})")
+    if busy:
+        recorded = read_bag(tmp_path / "bag")
+        for topic in (names.JOINT_STATES, names.APPLIED_VOLTAGE):
+            assert_identical(recorded[topic], local[topic], f"{topic} (the bag, {task})")
     if task == "contact":   # the touch happened: it is a contact trial, not free motion
         tr = ClosedLoop(graph).run(RUN).arrays()
         assert np.nanmax(np.linalg.norm(tr["true_force"], axis=1)) > 1.0
 
 
-def test_learning_trials_through_the_lockstep_graph_equal_in_process(tmp_path):
+def test_learning_trials_through_the_lockstep_graph_equal_in_process(tmp_path, hexa):
     """Two learning trials of the contact experiment (the demo's run_contact_graph against run_ilc): the iteration
-    logs the supervisor publishes equal the in-process ones, value for value.
+    logs the supervisor publishes equal the in-process ones, value for value; ``hexa report BAG`` rebuilds them from
+    the bag alone (bag_iterations.csv) with the contact figure.
     """
     through_dds = run_contact_graph(tmp_path / "bag", 1.0, IlcParams(), trials=2, echo=lambda line: None)
     local = run_ilc(1.0, IlcParams(), 2, keep=())
     assert all(log.contact > 0 for log in local.logs), "the trials touched the obstacle"
     assert through_dds == [{k: str(v) for k, v in iteration_values(log).items()} for log in local.logs]
-
-
-@pytest.mark.parametrize("task", ["helix", "contact"])
-def test_lockstep_runs_are_bit_identical_with_both_cores_busy(tmp_path, task):
-    graph = lockstep_graph(tmp_path, task)
-    run_graph(graph, bag=tmp_path / "idle")
-    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
-    try:
-        run_graph(graph, bag=tmp_path / "busy")
-    finally:
-        for b in burners:
-            b.kill()
-            b.wait()
-    idle, busy = read_bag(tmp_path / "idle"), read_bag(tmp_path / "busy")
-    for topic in (names.JOINT_STATES, names.APPLIED_VOLTAGE):
-        assert_identical(idle[topic], busy[topic], f"{topic} ({task})")
+    code, out, _ = hexa("report", str(tmp_path / "bag"), "--out", str(tmp_path / "report"))
+    assert code == 0 and out.rstrip().endswith("2 learning iterations"), out
+    assert (tmp_path / "report" / "bag_contact.png").stat().st_size > 10_000
+    head, *rows = (tmp_path / "report" / "bag_iterations.csv").read_text().splitlines()
+    assert [dict(zip(head.split(","), row.split(","), strict=True)) for row in rows] == [
+        {k: v.replace(",", ";") for k, v in log.items()} for log in through_dds]
 
 
 def test_an_unanswered_tick_is_reported_and_the_plant_waits(tmp_path):

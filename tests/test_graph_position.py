@@ -10,6 +10,8 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from graph_tools import assert_clean_exit, sim_graph, start, wait_until
 
+from hexa_cli.main import main as hexa_main
+from hexa_cli.probe import Probe, set_parameter
 from hexa_control.experiments.position_experiment import PositionExperiment, run_helix
 from hexa_control.experiments.position_graph import run_helix_graph
 from hexa_control.experiments.position_study import study_gains
@@ -17,8 +19,6 @@ from hexa_control.position_loop import LoopParams, encoder_defaults
 from hexa_control.trajectory import HelixParams
 from hexa_description import load_motors
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.main import main as hexa_main
-from hexa_msgs_py.probe import Probe, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 MOTORS = load_motors()
@@ -84,7 +84,7 @@ def test_sysid_through_the_topics_of_a_running_plant(tmp_path):
     encoder), over DDS: what it would do with the bridge on the real robot. The fit takes the voltages the plant
     reports it applied (when this process stalls, the plant holds a command longer than the command log says:
     fitted on the commands, two runs in three came out 20-48 % low). The plant stamps with simulated time: when
-    this VM stalls the plant, it pauses, and wall stamps would put holds in the log the motor never had.
+    the host stalls the plant, it pauses, and wall stamps would put holds in the log the motor never had.
     """
     others = ("hexa_kinematics", "hexa_trajectory", *(f"motor_{i}_pid" for i in range(1, 7)))
     launcher = start(sim_graph(tmp_path, drop=others, hexa_plant={"publish_clock": True}))

@@ -9,14 +9,24 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
-from graph_tools import assert_clean_exit, joints, last_stamp, poses, sim_graph, start, tracking_error, wait_until
+from graph_tools import (
+    assert_clean_exit,
+    joints,
+    last_stamp,
+    poses,
+    sim_graph,
+    start,
+    tracking_error,
+    wait_in_graph_time,
+    wait_until,
+)
 from sensor_msgs.msg import JointState
 
+from hexa_cli.probe import Probe, call_trigger
 from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import msg_to_vector, msg_to_wrench, pose_to_msg, stamp_to_seconds
-from hexa_msgs_py.probe import Probe, call_trigger
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -34,12 +44,17 @@ def observer():
 
 
 def at_rest(observer: Probe, seconds: float = 0.5) -> bool:
-    """Whether every motor's encoder stayed within one count over the last ``seconds`` of /joint_states."""
-    samples = observer.take(names.JOINT_STATES)
-    recent = [m for received, m in samples if received > time.monotonic() - seconds]
+    """Whether every motor's encoder stayed within one count over the last ``seconds`` of the graph's time (the
+    /joint_states stamps; half of its 200 Hz states at least).
+    """
+    stamped = [(stamp_to_seconds(m.header.stamp), m) for _, m in observer.take(names.JOINT_STATES)[-400:]]
+    if not stamped:
+        return False
+    newest = max(t for t, _ in stamped)
+    recent = [(0.0, m) for t, m in stamped if t > newest - seconds]
     if len(recent) < 0.5 * 200 * seconds:
         return False
-    positions = joints([(0.0, m) for m in recent])[1]
+    positions = joints(recent)[1]
     return bool(np.all(np.ptp(positions, axis=0) <= 1.01 * 0.006405358))
 
 
@@ -65,7 +80,7 @@ def closure_mm(observer: Probe, t_from: float) -> np.ndarray:
 def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
     """At rest before the helix: the F/T reads the tool's weight, and after the zero service ~0. Then one helix
     turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm. In lockstep
-    (the sim graph's default), so the figures do not depend on this VM's load.
+    (the sim graph's default), so the figures do not depend on the host's load.
     """
     start_delay = 10.0
     graph = sim_graph(tmp_path, backend="pybullet", clock="lockstep", hexa_trajectory={"start_delay": start_delay})
@@ -77,7 +92,8 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         # the PIDs hold their start angles until the first reference, then take the start pose (the arms sink
         # wherever they are unpowered: the gearbox friction is below their load; the plant runs before the PIDs
         # are up): wait until every motor holds within one count over half a second
-        assert wait_until(lambda: at_rest(observer), timeout=start_delay - 3.0) is not None, "the arms did not settle"
+        assert wait_in_graph_time(lambda: at_rest(observer), observer, t_first + start_delay - 3.0), \
+            "the arms did not settle"
         at_rest_wrench = wrenches(observer, 1.0).mean(axis=0)
         np.testing.assert_allclose(at_rest_wrench, [0, 0, -TOOL_WEIGHT, 0, 0, 0], atol=0.05)
         reply = call_trigger(observer, names.ZERO_FT_SERVICE)
@@ -89,7 +105,8 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         assert np.linalg.norm(truth - fk) < 1.5e-3
         t_helix = time.monotonic()
         # the rest of the delay, the turn and its ramps
-        assert wait_until(lambda: last_stamp(observer, names.TRUE_PLATE_POSE) >= t_first + start_delay + 9.5, 60.0)
+        assert wait_until(lambda: last_stamp(observer, names.TRUE_PLATE_POSE) >= t_first + start_delay + 9.5,
+                          120.0), (t_first, last_stamp(observer, names.TRUE_PLATE_POSE), last_stamp(observer))
         time.sleep(1.5)   # the plant's last per-second diagnostics
         desired = observer.take(names.POSE_DESIRED)
         td, pd = poses(desired)
@@ -102,7 +119,9 @@ def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
         # measured 0.0085 mm at most; in process the helix keeps it below 0.01 mm (tests/test_plant.py)
         closure = closure_mm(observer, t_helix)
         assert closure.max() <= 0.05, closure
-        assert observer.take(names.TRUE_CONTACT_FORCE), "the ground-truth contact force is published"
+        # free space: the ground truth publishes a contact force, and it is exactly zero throughout the helix
+        free = np.array([msg_to_vector(m) for _, m in observer.take(names.TRUE_CONTACT_FORCE)])
+        assert len(free) >= 100 and np.abs(free).max() == 0.0, (len(free), np.abs(free).max(initial=0.0))
     finally:
         codes = launcher.stop()
     assert_clean_exit(launcher, codes)

@@ -22,12 +22,12 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
+from hexa_cli.bag import BagRecorder, play_bag
+from hexa_cli.probe import Probe, set_parameter
 from hexa_control.experiments.report import resample
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.cli.bag import BagRecorder, play_bag
 from hexa_msgs_py.convert import pose_to_msg
-from hexa_msgs_py.probe import Probe, set_parameter
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -54,7 +54,7 @@ def test_helix_tracking_and_live_gains(tmp_path, composed):
 
 
 def helix_tracking_and_live_gains(tmp_path, observer, composed):
-    # lockstep, the sim graph's default (simulated time: what it computes does not depend on this VM's load);
+    # lockstep, the sim graph's default (simulated time: what it computes does not depend on the host's load);
     # 21 s of helix: 2.5 turns of 25 mm radius, 8 s each, 15 mm of descent in all (6 mm per turn)
     graph = sim_graph(tmp_path, clock="lockstep", hexa_trajectory={"turns": 2.5, "rise": 0.006})
     recorder = BagRecorder(tmp_path / "bag", [names.JOINT_STATES, names.PLATE_POSE])
@@ -142,7 +142,7 @@ def motor_error(observer, k: int, t_from: float, t_to: float) -> float:
 
 def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     timeout = 0.1
-    graph = sim_graph(tmp_path, hexa_plant={"command_timeout": timeout})
+    graph = sim_graph(tmp_path, hexa_plant={"input_timeout": timeout})
     launcher = start(graph)
     try:
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40)
@@ -173,11 +173,14 @@ def test_unreachable_reference_holds_the_last_valid_one(tmp_path, observer):
         target = np.array(kin.geometry.home_pose) + [0.01, -0.005, -0.01, 0.0, 0.05, 0.0]
         unreachable = np.array(kin.geometry.home_pose) + [0.0, 0.0, -0.2, 0.0, 0.0, 0.0]
         stamp = lambda: observer.node.get_clock().now().to_msg()
-        for _ in range(60):  # a reference stream at 20 Hz for 3 s (the PIDs stop on a stale reference)
+        # a reference stream at 20 Hz (the PIDs stop on a stale reference) until the plate's mean over its last 100
+        # states (0.5 s) is at the target, for 3 s on an idle host; a loaded CI host had the plate 52 mm away after
+        # those 3 s, still on its way
+        def settled() -> bool:
             pub.publish(pose_to_msg(target, stamp()))
-            time.sleep(0.05)
-        settled = poses(observer.take(names.PLATE_POSE))[1][-100:, :3].mean(axis=0)  # the last 0.5 s
-        assert np.abs(settled - target[:3]).max() < 1e-3
+            last = poses(observer.take(names.PLATE_POSE))[1][-100:, :3].mean(axis=0)
+            return bool(np.abs(last - target[:3]).max() < 1e-3)
+        assert wait_until(settled, 30.0) is not None, poses(observer.take(names.PLATE_POSE))[1][-1]
         observer.clear()
         for _ in range(40):
             pub.publish(pose_to_msg(unreachable, stamp()))

@@ -1,6 +1,6 @@
-"""The control core and the nodes import neither the simulator nor matplotlib: installing the PID nodes and the
-bridge on a robot PC needs no PyBullet, and the core runs without ROS; the simulator and its validation do not
-import the control stack (each module imported alone, in a fresh interpreter).
+"""The control core and the nodes import neither the simulator, matplotlib nor the hexa CLI: installing the PID
+nodes and the bridge on a robot PC needs no PyBullet, and the core runs without ROS; the simulator and its
+validation do not import the control stack (each module imported alone, in a fresh interpreter).
 """
 from __future__ import annotations
 
@@ -14,10 +14,11 @@ CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_co
         "hexa_control.safety", "hexa_control.supervisor_runtime", "hexa_control.trajectory",
         "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep", "hexa_hw_bridge.supervision")
 NODES = ("hexa_control.nodes.motor_pid_node", "hexa_control.nodes.hybrid_supervisor_node",
-         "hexa_control.nodes.trajectory_node", "hexa_kinematics.kinematics_node", "hexa_hw_bridge.bridge_node")
+         "hexa_control.nodes.trajectory_node", "hexa_kinematics.kinematics_node", "hexa_hw_bridge.bridge_node",
+         "hexa_panel.panel_node", "hexa_panel.foxglove_node")
 SIMULATOR = ("hexa_sim.plant", "hexa_sim.plant_experiments", "hexa_sim.plant_node")
-FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy"),
-             "node": ("hexa_sim", "pybullet", "matplotlib"),
+FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy", "hexa_cli"),
+             "node": ("hexa_sim", "pybullet", "matplotlib", "hexa_cli"),
              "sim": ("hexa_control",)}
 
 

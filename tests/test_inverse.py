@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from hexa_kinematics import WorkspaceError
 from reference import arm_tips, closure_error, plate_points
+from reference import inverse as reference_inverse
 
 
 def box_poses(geometry, n, seed):
@@ -57,6 +58,17 @@ def test_knee_out_branch(kin, geometry):
     home_tip = arm_tips(geometry, kin.inverse(geometry.home_pose))
     outward = np.stack([np.cos(lam), -np.sin(lam), np.zeros(6)], axis=1)
     assert np.all(np.einsum("ij,ij->i", home_tip - C, outward) > 0), "arms point outward at home"
+
+
+def test_the_closed_form_agrees_with_root_finding(kin, geometry):
+    """Eq. (7)'s closed form against an independent solver of eq. (3) alone (tests/reference.py: Brent's method on
+    |B_i(theta) - A_i| = h_i, the root on the knee-out branch), on 100 reachable poses of the workspace box.
+    """
+    poses = box_poses(geometry, 300, seed=12)
+    theta, ok = kin.inverse(poses, valid_mask=True)
+    reference = np.array([reference_inverse(geometry, pose) for pose in poses[ok][:100]])
+    assert len(reference) == 100
+    np.testing.assert_allclose(theta[ok][:100], reference, atol=1e-12)
 
 
 def test_batch_matches_single(kin, geometry):

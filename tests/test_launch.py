@@ -10,8 +10,8 @@ import time
 import pytest
 import yaml
 
-from hexa_msgs_py.cli.launch import Launcher
-from hexa_msgs_py.graph import GraphError, load_graph
+from hexa_cli.graph import GraphError, load_graph
+from hexa_cli.launch import Launcher
 
 
 def test_sim_graph_loads():
@@ -51,7 +51,7 @@ def test_unknown_graph_and_argument():
 
 @pytest.mark.slow
 def test_hexa_launch_runs_and_stops_cleanly():
-    out = subprocess.run([sys.executable, "-m", "hexa_msgs_py.cli.main", "launch", "sim", "--duration", "6"],
+    out = subprocess.run([sys.executable, "-m", "hexa_cli.main", "launch", "sim", "--duration", "6"],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     for name in ("hexa_plant", "hexa_kinematics", "motor_6_pid", "hexa_trajectory"):
@@ -92,7 +92,7 @@ def test_sigint_during_start_up_is_a_clean_exit(delay):
     """A node stopped while it still imports or builds itself (a fresh clone compiles numba kernels first)
     exits 0, not by KeyboardInterrupt (seen on a clean checkout: exit -2).
     """
-    proc = subprocess.Popen([sys.executable, "-m", "hexa_msgs_py.cli.entry", "hexa_sim", "plant_node"],
+    proc = subprocess.Popen([sys.executable, "-m", "hexa_cli.entry", "hexa_sim", "plant_node"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)

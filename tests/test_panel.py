@@ -13,22 +13,32 @@ import aiohttp
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
-from graph_tools import EmulatorProcess, assert_clean_exit, bridge_values, free_port, hw_graph, sim_graph, start
-from rclpy.parameter_client import AsyncParameterClient
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from graph_tools import (
+    EmulatorProcess,
+    assert_clean_exit,
+    bridge_values,
+    free_port,
+    hw_graph,
+    sim_graph,
+    start,
+    wait_until,
+)
 from sensor_msgs.msg import JointState
 
-from hexa_description import load_geometry, load_motors
+from hexa_cli.probe import Probe, get_parameter
+from hexa_description import load_ft_sensor, load_geometry, load_motors
 from hexa_msgs_py import names
-from hexa_msgs_py.probe import Probe
+from hexa_msgs_py.convert import stamp_to_seconds
+from hexa_panel.browser import open_panel
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
-CHROMIUM = "/usr/bin/chromium"   # Debian's (make setup installs it)
-
+TARED_READINGS = 400   # /ft_sensor/wrench after the tare, for its mean (200 Hz: 2 s)
 # what the page must carry for automated checks (the issue's table; param-motor_1_pid-kp is built from the
 # parameter list the node sends, checked in the browser test)
 TEST_IDS = ("joint-angles", "plate-pose", "ft-wrench", "state", "btn-zero-ft", "btn-start-learning",
-            "btn-stop-learning", "btn-estop", "param-apply", "message")
+            "btn-stop-learning", "btn-estop", "param-apply", "message", "btn-run-helix", "btn-run-touch")
 
 
 class Page:
@@ -63,6 +73,18 @@ class Page:
         return [s for s in self.states if s["received"] >= t0]
 
 
+async def listing(page: Page, node: str = "/motor_1_pid", attempts: int = 5) -> dict:
+    """The parameter listing once it holds ``node``, asked again while it does not, as the page does (a node that
+    did not answer in time is left out of a listing).
+    """
+    for _ in range(attempts):
+        reply = await page.ask({"op": "list_parameters"})
+        if node in reply.get("nodes", {}):
+            break
+        await asyncio.sleep(2.0)
+    return reply
+
+
 async def open_page(session, port: int, host: str = "127.0.0.1", timeout: float = 60.0) -> Page:
     """The page's WebSocket, once the panel listens (its node starts with the graph)."""
     deadline = time.monotonic() + timeout
@@ -85,16 +107,6 @@ async def wait_for_state(page: Page, ready, timeout: float = 60.0) -> dict:
             return page.states[-1]
         await asyncio.sleep(0.1)
     raise AssertionError(f"no such state within {timeout} s; last: {page.states[-1] if page.states else None}")
-
-
-def get_parameter(probe: Probe, node: str, name: str):
-    client = AsyncParameterClient(probe.node, node)
-    assert client.wait_for_services(timeout_sec=10.0)
-    future = client.get_parameters([name])
-    deadline = time.monotonic() + 10.0
-    while not future.done() and time.monotonic() < deadline:
-        time.sleep(0.01)
-    return future.result().values[0].double_value
 
 
 def numbers(page, test_id: str) -> np.ndarray:
@@ -123,31 +135,18 @@ def reply_after(page, click) -> str:
 
 def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     """Headless Chromium (Debian's, through playwright) on the panel of the running sim graph (PyBullet: its F/T
-    sensor reads the tool's weight, which the tare removes; the helix starts after 15 s of hold).
+    sensor reads the tool's weight, which the tare removes; the trajectory holds home until the page runs the
+    touch).
     """
-    from playwright.sync_api import sync_playwright
-
     port = free_port()
     graph = sim_graph(tmp_path, backend="pybullet", clock="wall", panel=True, hexa_panel={"port": port},
-                      hexa_trajectory={"start_delay": 15.0})
-    probe = Probe({})
+                      hexa_trajectory={"autostart": False, "segment_time": 2.0})
+    probe = Probe({names.FT_WRENCH: WrenchStamped, names.POSE_DESIRED: PoseStamped})
     launcher = start(graph)
     out = {}
     try:
-        with sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path=CHROMIUM)
-            page = browser.new_page(viewport={"width": 1600, "height": 1000})
-            deadline = time.monotonic() + 60.0
-            while True:
-                try:
-                    page.goto(f"http://127.0.0.1:{port}/")
-                    break
-                except Exception:   # noqa: BLE001  (the panel not listening yet)
-                    assert time.monotonic() < deadline, "the panel never served its page"
-                    time.sleep(0.5)
+        with open_panel(port) as page:
             out["ids"] = [tid for tid in TEST_IDS if page.get_by_test_id(tid).count() != 1]
-            page.wait_for_function("document.querySelector('[data-testid=ft-wrench]').textContent.length > 2",
-                                   timeout=60000)
             page.get_by_test_id("param-motor_1_pid-kp").wait_for(timeout=30000)
             for _ in range(10):   # the tare at rest: the arms still for 1 s (the PIDs lift the plate home first)
                 if np.ptp(sample(page, "joint-angles", 1.0), axis=0).max() == 0.0:
@@ -155,7 +154,13 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
             out["before_tare"] = sample(page, "ft-wrench", 1.0)
             out["tare"] = reply_after(page, page.get_by_test_id("btn-zero-ft").click)
             time.sleep(0.5)
-            out["after_tare"] = sample(page, "ft-wrench", 1.0)
+            since = time.monotonic()
+            out["after_tare"] = sample(page, "ft-wrench", 2.0)
+            # the first TARED_READINGS after the tare, however long a loaded host takes to deliver them
+            after = lambda: [m for t, m in probe.take(names.FT_WRENCH) if t >= since]   # noqa: E731
+            wait_until(lambda: len(after()) >= TARED_READINGS, 20.0)
+            out["after_tare_dds"] = np.array([[m.wrench.force.x, m.wrench.force.y, m.wrench.force.z]
+                                              for m in after()[:TARED_READINGS]])
             kp = get_parameter(probe, "/motor_1_pid", "kp")
             out["kp"] = round(kp * 1.05, 6)
             page.get_by_test_id("param-motor_1_pid-kp").fill(str(out["kp"]))
@@ -171,23 +176,49 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
             out["rows"] = page.locator("#iterations tbody tr").count()
             out["estop_sim"] = reply_after(page, page.get_by_test_id("btn-estop").click)
             out["state"] = page.get_by_test_id("state").inner_text()
-            for _ in range(15):   # 2 s windows until the helix moves the arms (it starts 15 s after the graph)
-                out["moving"] = sample(page, "joint-angles", 2.0)
-                if np.ptp(out["moving"], axis=0).max() > 0.01:
-                    break
+            out["z_before_touch"] = numbers(page, "plate-pose")[2]
+            out["touch"] = reply_after(page, page.get_by_test_id("btn-run-touch").click)
+            out["helix_during_touch"] = reply_after(page, page.get_by_test_id("btn-run-helix").click)
+            out["moving"] = sample(page, "joint-angles", 2.0)   # the first move: 2 s down
+            # the dwell at the bottom, in the graph's time: from 0.5 s after x_d reached it, for 1 s of its 2 s
+            x_d = lambda: [m.pose.position.z for _, m in probe.take(names.POSE_DESIRED)]   # noqa: E731
+            out["touch_depth"] = get_parameter(probe, "/hexa_trajectory", "touch_depth")
+            bottom = x_d()[0] - out["touch_depth"] + 1e-9
+            assert wait_until(lambda: x_d()[-1] <= bottom, 20.0) is not None, (x_d()[-1], bottom)
+            time.sleep(0.5)
+            out["moving_pose"] = sample(page, "plate-pose", 1.0)
             out["moving_wrench"] = sample(page, "ft-wrench", 2.0)
-            browser.close()
     finally:
         codes = launcher.stop()
         probe.close()
     assert_clean_exit(launcher, codes)
+    # the touch's depth: the mean z the page showed in the dwell. (Sampled over the 2 s after the 2 s move down before:
+    # a loaded CI host ran the PyBullet plant slower than the wall clock, as it pauses through stalls, the window
+    # caught the end of the move, and the mean said 12.0 mm)
+    depth = out["z_before_touch"] - out["moving_pose"][:, 2].mean() if len(out["moving_pose"]) else float("nan")
+    print(f"tare: before {out['before_tare'][:, :3].mean(axis=0).round(3)} N, after over DDS "
+          f"{out['after_tare_dds'].mean(axis=0).round(4)} N ({len(out['after_tare_dds'])} readings), on the page "
+          f"{out['after_tare'][:, :3].mean(axis=0).round(4)} N; kp {out['kp']} read back {out['kp_read']}; refused: "
+          f"{out['refused']!r}; touch depth {depth * 1e3:.2f} mm; {out['rows']} iteration row(s)")
     assert not out["ids"], f"test ids missing or repeated: {out['ids']}"
     # SET ZERO POINT: the tool's weight before, ~0 after (mean over 1 s, each force axis within 0.05 N)
     assert "tare" in out["tare"] or "zero" in out["tare"].lower(), out["tare"]
     weight = load_geometry().inertia.tool.mass * 9.81     # what the sensor carries below it [N]
     assert np.abs(out["before_tare"][:, :3].mean(axis=0)).max() > 0.5 * weight, (out["before_tare"].mean(axis=0),
                                                                                   weight)
-    assert np.abs(out["after_tare"][:, :3].mean(axis=0)).max() <= 0.05, out["after_tare"].mean(axis=0)
+    # The bound is judged on the wrench as it crosses DDS (200 Hz: 400 readings in 2 s on an idle host; a loaded CI
+    # host delivered 190 in those 2 s, so the test waits for the 400), the page's values against it. A mean over
+    # the page's 20 updates a second carries the sensor's noise (ft_sensor.yaml: 0.15 N 1-sigma on z, so 0.034 N
+    # for 20 updates, 0.024 N for 40): judged on 1 s of the page, the 0.05 N bound failed about one run in six
+    # (seen: 0.066 N on z), from noise, not from the tare. The tare's own error on z is 0.015 N (1-sigma: the mean
+    # of 100 readings over its 0.5 s window), the mean of 400 readings 0.0075 N: 0.05 N is 3 sigma.
+    noise = np.array(load_ft_sensor().force_noise)
+    dds = out["after_tare_dds"].mean(axis=0)
+    assert len(out["after_tare_dds"]) == TARED_READINGS and np.abs(dds).max() <= 0.05, (len(out["after_tare_dds"]),
+                                                                                        dds)
+    updates = np.unique(out["after_tare"][:, :3], axis=0)   # the page shows that zero, within 4 sigma of its mean
+    shown = updates.mean(axis=0)                              # (shown to 1 mN)
+    assert np.all(np.abs(shown - dds) <= 4 * noise / np.sqrt(len(updates)) + 5e-4), (shown, dds, len(updates))
     # a valid kp is taken (read back by an outside client); kp = -1 is refused with the node's own reason
     assert out["kp_read"] == out["kp"], (out["set"], out["kp_read"])
     assert "refused" in out["refused"] and "out of range" in out["refused"], out["refused"]   # rclpy's, by the spec
@@ -197,8 +228,12 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     # the sim graph has no e-stop: said, not pretended
     assert "not available" in out["estop_sim"], out["estop_sim"]
     assert "/motor_1_pid" in out["state"] and "/hexa_supervisor" in out["state"]
-    # the angles and the wrench change over 2 s of the helix
+    # "run the touch" plays it: the angles change over its first 2 s, the plate goes 14 mm down (touch_depth, in
+    # free space: within 2 mm, the hold's band), the wrench changes; "run the helix" meanwhile is refused
+    assert out["touch"].startswith("touch started"), out["touch"]
+    assert "refused" in out["helix_during_touch"] and "moves" in out["helix_during_touch"], out["helix_during_touch"]
     assert np.ptp(out["moving"], axis=0).max() > 0.01, np.ptp(out["moving"], axis=0)
+    assert abs(depth - out["touch_depth"]) <= 0.002, (depth, out["touch_depth"])
     assert np.ptp(out["moving_wrench"], axis=0).max() > 0.0
 
 
@@ -216,17 +251,19 @@ def test_estop_on_the_hw_graph_stops_the_motors(tmp_path):
             async def scenario() -> dict:
                 async with aiohttp.ClientSession() as session:
                     page = await open_page(session, port)
-                    angles = lambda since: np.array([m.position for t, m in probe.take(names.JOINT_STATES)  # noqa
-                                                     if t >= since])
+                    # the angles latched since ``since`` [s, wall clock: the bridge stamps each state with its latch
+                    # on the board, mapped to this host's clock], by their stamps: a loaded host delivers some late
+                    angles = lambda since: np.array([m.position for _, m in probe.take(names.JOINT_STATES)  # noqa
+                                                     if stamp_to_seconds(m.header.stamp) >= since])
                     deadline = time.monotonic() + 60.0
                     while time.monotonic() < deadline:   # until the helix moves the arms
-                        recent = angles(time.monotonic() - 1.0)
+                        recent = angles(time.time() - 1.0)
                         if len(recent) > 50 and np.ptp(recent, axis=0).max() > 0.02:
                             break
                         await asyncio.sleep(0.2)
-                    out = {"before": np.ptp(angles(time.monotonic() - 1.0), axis=0)}
+                    out = {"before": np.ptp(angles(time.time() - 1.0), axis=0)}
                     out["reply"] = await page.ask({"op": "action", "action": "estop"})
-                    t_stop = time.monotonic()
+                    t_stop = time.time()
                     await asyncio.sleep(1.5)
                     out["after"] = np.ptp(angles(t_stop + 0.3), axis=0)
                     out["states"] = [v.get("board_state") for v in bridge_values(probe)]
@@ -268,13 +305,13 @@ def test_off_loopback_every_command_needs_the_token(tmp_path):
                 commands.append({"op": "set_parameter", "node": "/motor_1_pid", "name": "kp", "value": 1.0})
                 out["without"] = [await page.ask(c) for c in commands]
                 out["wrong"] = [await page.ask(c, token="guess") for c in commands]
-                out["read"] = await page.ask({"op": "list_parameters"})
+                out["read"] = await listing(page)
                 out["with"] = await page.ask({"op": "action", "action": "reset_learning"}, token="s3cret-token")
                 for bad in (b"\x00\xff", "{", '{"op": "action"}'):   # malformed: refused, the socket stays open
                     await (page.ws.send_bytes(bad) if isinstance(bad, bytes) else page.ws.send_str(bad))
                 await asyncio.sleep(1.0)
                 out["refusals"] = list(page.refusals)
-                out["after_malformed"] = await page.ask({"op": "list_parameters"})
+                out["after_malformed"] = await listing(page)
                 await page.ws.close()
             return out
 

@@ -121,7 +121,8 @@ def test_ft_moments_are_about_the_sensor_frame():
 @pytest.mark.parametrize("stiffness", [2000.0, 5000.0])
 def test_flat_obstacle_gives_the_documented_stiffness(stiffness):
     """Press the flat obstacle by commanding the plate 2 and 3 mm below home (1 mm above is the surface):
-    contact force / measured penetration is the environment's stiffness within 10 %.
+    contact force / measured penetration is the environment's stiffness within 1.5 % (measured: 2000 N/m 1984-2002,
+    5000 N/m 4972-4984; deterministic, in process).
     """
     env = Environment(kind="flat", height=-0.336, stiffness=stiffness, damping=50.0)
     points = measure_contact(env, kinematics=KIN)
@@ -130,7 +131,7 @@ def test_flat_obstacle_gives_the_documented_stiffness(stiffness):
         assert point.penetration > 2e-4, f"no contact at {point.commanded_depth * 1e3} mm"
         # the F/T sensor sees the contact force minus the tool's weight
         assert point.ft_z == pytest.approx(point.force - weight, abs=0.05)
-    np.testing.assert_allclose([pt.stiffness for pt in points], stiffness, rtol=0.10)
+    np.testing.assert_allclose([pt.stiffness for pt in points], stiffness, rtol=0.015)
 
 
 @pytest.mark.parametrize("direction", [0.0, math.pi / 2])

@@ -46,9 +46,9 @@ class SimLink:
         if self.fail:
             raise LinkLost("sim: write failed")
         self.sent.append((self.clock.now, message))
-        self.pending += self.firmware.receive(p.encode(message, self._seq), self.clock.now)
-        self._seq = (self._seq + 1) & 0xFFFF
-        return self._seq
+        seq, self._seq = self._seq, (self._seq + 1) & 0xFFFF
+        self.pending += self.firmware.receive(p.encode(message, seq), self.clock.now)
+        return seq
 
     def poll(self, timeout: float = 0.0) -> list:
         if self.fail:
@@ -147,7 +147,7 @@ def test_one_command_frame_per_joint_state_when_all_six_answer():
 
 
 def test_a_missing_pid_delays_the_frame_by_the_batch_window_and_its_motor_goes_to_zero():
-    rig = Rig(command_timeout=0.05)
+    rig = Rig(input_timeout=0.05)
     rig.out.volts = 2.0
     rig.run(0.1)
     rig.out.answering = range(5)   # motor 6's PID stopped
@@ -155,7 +155,7 @@ def test_a_missing_pid_delays_the_frame_by_the_batch_window_and_its_motor_goes_t
     rig.run(0.2)
     late = rig.frames_sent(p.Command, since=start)
     assert late and all(m.millivolts[:5] == (2000,) * 5 for m in late)
-    assert late[-1].millivolts[5] == 0             # older than command_timeout: 0 V
+    assert late[-1].millivolts[5] == 0             # older than input_timeout: 0 V
     # every frame waited the batch window for the sixth answer, and not longer (the 1 ms steps of this clock)
     answers = np.array(rig.answers)
     for sent in (t for t, m in rig.links[-1].sent if isinstance(m, p.Command) and t > start + 0.006):
@@ -185,6 +185,43 @@ def test_a_reboot_is_seen_by_the_clock_going_back_and_the_board_is_greeted_and_e
     assert rig.board.handshaken and rig.board.state == p.BoardState.ENABLED
 
 
+def test_each_command_the_board_applied_is_reported_at_its_arrival():
+    """Outputs.voltages: a Command is reported once a Feedback names it (the seq of the last Command applied), in
+    order, stamped at its send plus a Command's time on the wire (here the board takes it at once: at 1 Mbaud that
+    stays within the period the stamps give it); three sent in one instant arrive one after another. An e-stopped
+    board applies none, and none of those is reported, then or later.
+    """
+    rig = Rig(baud=1_000_000)
+    wire = p.frame_size(p.Command) * 10 / 1_000_000
+    rig.out.volts = 1.0
+    rig.run(0.1)
+    for volts in (2.0, 2.5, 3.0):   # a burst: three Command frames at one instant
+        rig.out.volts = volts
+        for i in range(6):
+            rig.sup.command(i, volts, rig.now)
+    rig.run(0.1)
+    sent = [(t, m) for t, m in rig.links[-1].sent if isinstance(m, p.Command)]
+    reported = rig.out.frames
+    assert 0 < len(sent) - len(reported) <= 1   # the last one sent not named yet
+    free = -np.inf   # the line toward the board: a frame starts when it is sent or when the one before arrived
+    for k, ((stamp, volts), (t, m)) in enumerate(zip(reported, sent, strict=False)):
+        free = max(t, free) + wire
+        assert volts == [1e-3 * mv for mv in m.millivolts] and stamp == pytest.approx(free, abs=1e-9), k
+    burst = next(k for k, (_, m) in enumerate(sent) if m.millivolts[0] == 2000)
+    assert [v[0] for _, v in reported[burst:burst + 3]] == [2.0, 2.5, 3.0]
+    assert np.diff([t for t, _ in reported[burst - 1:burst + 3]]) == pytest.approx([wire] * 3, abs=1e-9)
+    # e-stopped: the Commands go on (the PIDs answer), the board applies none
+    rig.sup.estop()
+    rig.run(0.2)
+    during = len(rig.out.frames)
+    assert during <= len(reported) + 1
+    reset = rig.now
+    rig.sup.estop_reset(reset)
+    rig.run(0.1)
+    after = rig.out.frames[during:]
+    assert after and min(t for t, _ in after) > reset   # the first one reported was sent after the reset
+
+
 def test_stamps_are_the_board_latches_on_the_host_clock():
     """The board latches every 5 ms of its clock: the stamps are 5 ms apart exactly, whatever the read times."""
     rig = Rig()
@@ -206,6 +243,14 @@ def test_silence_is_reported_and_nothing_is_invented():
     assert rig.sup.diagnostics(rig.now)[:2] == ("error", "board silent: no Feedback")
     assert any("board silent" in text for _, text in rig.out.lines)
     assert rig.now - now > 3 / 200
+    # each silence is counted (the report is throttled): back, then silent again
+    rig.run(0.05)
+    assert not rig.sup.silent
+    for _ in range(30):
+        rig.now += 0.001
+        rig.board.tick(rig.now)
+        rig.sup.handle([], rig.now)
+    assert rig.sup.diagnostics(rig.now)[2]["silences"] == 2
 
 
 def test_the_robot_in_the_loop_publishes_its_ft_sensor_and_tares_it():

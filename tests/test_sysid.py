@@ -215,12 +215,3 @@ def test_the_bridge_frames_held_over_a_period_are_time_averaged():
     assert _mean_held(t, v, 0.0, 0.005) == pytest.approx((1.0 * 0.0021 + 3.0 * 0.0029) / 0.005)
     assert _mean_held(t, v, 0.005, 0.010) == pytest.approx((3.0 * 0.0021 - 2.0 * 0.0029) / 0.005)
     assert _mean_held(t, v, 0.008, 0.009) == pytest.approx(-2.0)
-
-
-def test_frames_sent_faster_than_the_line_carries_queue_behind_each_other():
-    from hexa_control.cli.topic_io import _arrivals
-
-    wire = 0.0021
-    sent = np.array([0.0, 0.010, 0.0105, 0.011, 0.030])   # a late loop's burst of three
-    assert _arrivals(sent, wire) == pytest.approx([wire, 0.010 + wire, 0.010 + 2 * wire, 0.010 + 3 * wire,
-                                                   0.030 + wire])

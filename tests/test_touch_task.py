@@ -8,9 +8,9 @@ import json
 import numpy as np
 import pytest
 
+from hexa_cli.main import main as hexa_main
 from hexa_control.experiments.contact_experiment import TrialRun
 from hexa_control.experiments.touch_task import TouchTask, run_touch, touch_record
-from hexa_msgs_py.cli.main import main as hexa_main
 from hexa_sim.environment import Environment
 
 RATE = 200.0

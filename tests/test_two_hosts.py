@@ -18,11 +18,11 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 from graph_tools import hw_graph, poses, start, tracking_error
 
+from hexa_cli.graph import dump_graph, load_graph
+from hexa_cli.probe import Probe
 from hexa_control.experiments.report import resample
 from hexa_hw_bridge.emulator_process import EmulatorProcess
 from hexa_msgs_py import names
-from hexa_msgs_py.graph import dump_graph, load_graph
-from hexa_msgs_py.probe import Probe
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
@@ -70,7 +70,7 @@ def on_host(ns: str, *cmd: str, **kwargs) -> subprocess.Popen:
 
 def launch(ns: str, graph, path: Path) -> subprocess.Popen:
     dump_graph(graph, path)
-    return on_host(ns, sys.executable, "-m", "hexa_msgs_py.cli.main", "launch", str(path), "--composed")
+    return on_host(ns, sys.executable, "-m", "hexa_cli.main", "launch", str(path), "--composed")
 
 
 def stop(proc: subprocess.Popen) -> str:

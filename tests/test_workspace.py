@@ -14,6 +14,7 @@ import pytest
 
 from hexa_kinematics import HexaKinematics
 from reference import arm_tips, plate_points, segment_distance
+from reference import inverse as reference_inverse
 
 EPS = 1e-7
 
@@ -71,10 +72,9 @@ def independent_value(geometry, pose, theta, check, who):
         lo, hi = geometry.limits.universal_angle
         return ang, (lo if abs(ang - lo) < abs(ang - hi) else hi)
     if check == "spherical_cone":
-        kin_home = HexaKinematics(geometry)
         home = np.array(geometry.home_pose)
         A0 = plate_points(geometry, home)
-        B0 = arm_tips(geometry, kin_home.inverse(home))
+        B0 = arm_tips(geometry, reference_inverse(geometry, home))
         from reference import rotation
         axis = rotation(pose) @ rotation(home).T @ (B0[i] - A0[i])
         rod = B[i] - A[i]
@@ -111,7 +111,9 @@ def test_boundary_is_where_the_condition_says(geometry, check, condition):
     with pytest.raises(Exception, match=check):
         kin.inverse(home + (t + EPS) * direction)
     pose = home + t * direction
-    theta = kin.check_workspace(home + (t - EPS) * direction).theta
+    # the arm angles just inside, by the independent solver (tests/reference.py), not the project's IK (eq. 11's
+    # own value needs none: it sweeps the arm's circle)
+    theta = None if check == "eq11" else reference_inverse(g, home + (t - EPS) * direction)
     value, limit = independent_value(g, pose, theta, check, hits[0].chains)
     tol = {"eq11": 2e-6, "rod_distance": 1e-6}.get(check, 1e-5)
     assert abs(value - limit) <= tol, f"{check}: independent value {value} vs limit {limit} at the boundary"

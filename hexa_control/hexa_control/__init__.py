@@ -1,1 +1,1 @@
-"""Controllers of the Hexa robot: PID position loops, impedance and ILC hybrid supervisor (skeleton)."""
+"""Controllers of the Hexa robot: PID position loops, impedance and ILC, the hybrid supervisor."""

@@ -1,4 +1,4 @@
-"""The guarded approach of the force axes, learnt over trials (beyond the paper; OUR CHOICE, README "The touch").
+"""The guarded approach of the force axes, learnt over trials (beyond the paper; OUR CHOICE: docs/control.md).
 
 The paper's impedance (eq. 25) acts from the trial's start: the plate follows x_d into the surface and the
 compliance offset x_i pushes it back as the force grows, so every touch knocks (the impact is set by the approach

@@ -1,6 +1,6 @@
 """Gradient-descent iterative learning of the impedance's B_d and K_d (Section III.D, eqs. 27-33).
 
-Per force-controlled axis, after trial k (OUR CHOICES and corrections, README "Impedance learning"):
+Per force-controlled axis, after trial k (OUR CHOICES and corrections, docs/paper.md "Force control"):
 
     B_d^{k+1} = B_d^k - beta_B <x_e' e^k>,   K_d^{k+1} = K_d^k - beta_K <x_e e^k>            (eq. 31)
 

@@ -52,7 +52,7 @@ class ImpedanceParams:
 
     ``mass`` defaults to 1 here; the supervisor node and the experiments replace it with the plate's apparent
     inertia (:func:`apparent_inertia`). B_d and K_d default to the paper's simulation start B_d^1 = K_d^1 = 1 in
-    its units (N s/mm, N/mm; see README "Impedance"), i.e. 1000 N s/m and 1000 N/m.
+    its units (N s/mm, N/mm; see docs/paper.md, "Force control"), i.e. 1000 N s/m and 1000 N/m.
     """
 
     mass: tuple = spec((1.0,) * 6, "M_d per axis [kg | kg m^2] (default: the plate's apparent inertia)")

@@ -7,12 +7,12 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   their load;
 * **rate gate**: at most one new command per 1/rate_hz of measurement time (20 % margin for stamp jitter); in
   between, the last command holds;
-* **reference timeout**: when the reference was received more than ``reference_timeout`` ago (its publisher died,
+* **reference timeout**: when the reference was received more than ``input_timeout`` ago (its publisher died,
   or the network to it did), the loop holds the angle measured at that moment (``hold_on_timeout``), as it holds
   at start: unpowered, the arms would sink. Without it, no command (the plant's or bridge's command timeout then
   applies 0 V). A fresh reference takes over again;
 * **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
-  velocity (at most ``reference_timeout`` ahead);
+  velocity (at most ``input_timeout`` ahead);
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
   starts the loop afresh.
 
@@ -114,7 +114,7 @@ class MotorController:
             prev = None
         if prev is not None and t - prev < 0.8 / params.rate_hz:
             return self.command
-        timed_out = now - reference.received > params.reference_timeout
+        timed_out = now - reference.received > params.input_timeout
         if timed_out and not self.hold_on_timeout:
             self.status = "reference timed out: not commanding"
             self._last_time = None
@@ -131,7 +131,7 @@ class MotorController:
             dt = 1.0 / params.rate_hz
         else:
             dt = t - prev
-        target = extrapolate(reference.position, reference.velocity, reference.stamp, t, params.reference_timeout)
+        target = extrapolate(reference.position, reference.velocity, reference.stamp, t, params.input_timeout)
         self.command = self.loop.update(t, target, measurement, dt, reference.velocity)
         self.status = TIMED_OUT if timed_out else "tracking" if self.reference is not None else HOLDING
         self.commanded_at = now

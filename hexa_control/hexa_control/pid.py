@@ -12,7 +12,7 @@ armature voltage [V]:
   kff = a/c cancels the lag that a type-1 loop has on a ramp;
 * gain changes are bumpless: the integral is re-seeded so the output is continuous at the change.
 
-The paper's "normal" (settle-and-stop) and double-loop modes are built on this in a later issue.
+The paper's "normal" (settle-and-stop) and double-loop modes are built on this in :mod:`.position_loop`.
 """
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ class PidParams:
                                        high=1000.0)
     rate_hz: float = spec(200.0, "control rate [Hz]: at most one command per 1/rate_hz of measurement time",
                           low=1.0, high=2000.0)
-    reference_timeout: float = spec(0.5, "hold the angle measured when the reference is older than this [s]",
+    input_timeout: float = spec(0.5, "hold the angle measured when the reference is older than this [s]",
                                     low=0.001, high=60.0)
 
     def __post_init__(self) -> None:

@@ -1,4 +1,4 @@
-"""One motor's position loop in the three modes of the position-control issue, around :class:`~.pid.Pid`.
+"""One motor's position loop in three modes (the paper's two and a continuous baseline), around :class:`~.pid.Pid`.
 
 * ``continuous``: the engineer's baseline. The PID is always on (anti-windup, derivative filter, output clamp and
   velocity feedforward are the PID's own).
@@ -15,8 +15,8 @@ OUR CHOICES where the paper is silent: the reached-test (tolerance held for ``se
 (the reference moved beyond the tolerance), 0 V while stopped, and what a new loop starts from: by default
 (``resume_integral``) the integral the last loop ended with, which holds the arm's static load (gravity, friction),
 so a loop does not start by sliding back until its integral rebuilt; the derivative filter runs on while stopped. With
-``resume_integral`` false each loop starts from 0 (measured on the helix: double-loop MSE 2-3x higher, settle-stop
-hardly changed). A loop tracks the moving reference with its velocity feedforward, the same PID as ``continuous``.
+``resume_integral`` false each loop starts from 0 (on the helix the double loop then tracks worse: docs/control.md,
+PID modes). A loop tracks the moving reference with its velocity feedforward, the same PID as ``continuous``.
 """
 from __future__ import annotations
 

@@ -11,7 +11,8 @@ import numpy as np
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py.spec import spec
 
-__all__ = ["HelixParams", "Helix", "PointToPoint", "Schedule", "TrajectoryParams", "validate"]
+__all__ = ["HelixParams", "Helix", "Hold", "PointToPoint", "Sequence", "Schedule", "TrajectoryParams", "RUNS", "touch",
+           "validate"]
 
 
 def _smooth_progress(t: np.ndarray, duration: float, ramp: float) -> tuple[np.ndarray, np.ndarray]:
@@ -96,6 +97,49 @@ class PointToPoint:
         return self.points[seg] + shape[:, None] * delta, dshape[:, None] * delta
 
 
+class Hold:
+    """x_d held at ``pose`` (6,) [m, rad]: a path of no duration."""
+
+    duration = 0.0
+
+    def __init__(self, pose) -> None:
+        self.pose = np.asarray(pose, dtype=float)
+
+    def sample(self, t) -> tuple[np.ndarray, np.ndarray]:
+        n = len(np.atleast_1d(t))
+        return np.tile(self.pose, (n, 1)), np.zeros((n, 6))
+
+
+class Sequence:
+    """``paths`` played one after the other, each from where the one before it ends (the caller's to ensure)."""
+
+    def __init__(self, *paths) -> None:
+        if not paths:
+            raise ValueError("a sequence needs at least one path")
+        self.paths = paths
+        self.ends = np.cumsum([p.duration for p in paths])
+        self.duration = float(self.ends[-1])
+
+    def sample(self, t) -> tuple[np.ndarray, np.ndarray]:
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration)
+        which = np.minimum(np.searchsorted(self.ends, t, side="right"), len(self.paths) - 1)
+        starts = self.ends - [p.duration for p in self.paths]
+        pose, rate = np.empty((len(t), 6)), np.empty((len(t), 6))
+        for k, path in enumerate(self.paths):
+            here = which == k
+            if here.any():
+                pose[here], rate[here] = path.sample(t[here] - starts[k])
+        return pose, rate
+
+
+def touch(home, depth: float, segment_time: float) -> PointToPoint:
+    """The touch of Fig. 10 as the panel's "run the touch" plays it: ``depth`` [m] down along -z of {O} from
+    ``home`` in one segment, a dwell of one segment there, back up in one segment (``segment_time`` [s] each).
+    """
+    down = np.asarray(home, dtype=float) - [0.0, 0.0, depth, 0.0, 0.0, 0.0]
+    return PointToPoint(home, [down, down, home], segment_time)
+
+
 class Schedule:
     """A path played in time: it starts ``start_delay`` [s] after :meth:`start` (holding its start pose until then)
     and afterwards holds its end pose, or starts over with ``loop``.
@@ -120,6 +164,10 @@ class Schedule:
         e = t - self.t0
         return e % self.path.duration if self.loop and e > 0 else e
 
+    def done(self, t: float) -> bool:
+        """True once the path, started and not looping, holds its end pose at ``t`` [s]."""
+        return self.t0 is not None and not self.loop and self.elapsed(t) >= self.path.duration
+
     def pose(self, t: float) -> np.ndarray:
         """x_d (6,) [m, rad] at ``t`` [s]."""
         return self.path.sample(self.elapsed(t))[0][0]
@@ -139,17 +187,42 @@ class TrajectoryParams:
     loop: bool = spec(False, "start over at the end", read_only=True)
     waypoints: tuple = spec((0.0,), "point_to_point: poses [x, y, z, alpha, beta, gamma] ... in m and rad",
                             read_only=True)
-    segment_time: float = spec(2.0, "point_to_point: time per move [s]", low=0.05, high=600.0, read_only=True)
+    segment_time: float = spec(2.0, "point_to_point, ~/run_touch and the move home before a run: time per move [s]",
+                               low=0.05, high=600.0, read_only=True)
+    autostart: bool = spec(True, "play the path once the graph is up (false: hold home until ~/run_helix or "
+                                 "~/run_touch)", read_only=True)
+    touch_depth: float = spec(0.014, "~/run_touch: how far the touch goes down from home along -z of {O} [m] "
+                                     "(Fig. 10: 14 mm)", low=0.0, high=0.05, read_only=True)
 
     def schedule(self, helix: HelixParams, kinematics: HexaKinematics) -> "Schedule":
         """The path of ``mode`` from the home pose, played with the start delay and loop; ValueError when it leaves
         the workspace or a loop does not end where it starts.
         """
         home = kinematics.geometry.home_pose
+        if not self.autostart:
+            return Schedule(Hold(home), 0.0)
         path = Helix(home, helix) if self.mode == "helix" else PointToPoint(home, self.waypoints, self.segment_time)
         schedule = Schedule(path, self.start_delay, self.loop)
         validate(path, kinematics)
         return schedule
+
+    def run(self, kind: str, held, helix: HelixParams, kinematics: HexaKinematics) -> Schedule:
+        """The schedule of a run asked while x_d holds ``held`` (6,): ``kind`` of :data:`RUNS` from home, after a
+        move home in one segment when ``held`` is elsewhere, starting at once; ValueError when it leaves the
+        workspace.
+        """
+        if kind not in RUNS:
+            raise ValueError(f"unknown run {kind!r}; the runs are {list(RUNS)}")
+        home = np.asarray(kinematics.geometry.home_pose, dtype=float)
+        path = Helix(home, helix) if kind == "helix" else touch(home, self.touch_depth, self.segment_time)
+        held = np.asarray(held, dtype=float)
+        if not np.allclose(held, home, atol=1e-9):
+            path = Sequence(PointToPoint(held, [home], self.segment_time), path)
+        validate(path, kinematics)
+        return Schedule(path, 0.0)
+
+
+RUNS = ("helix", "touch")   # what a run service plays (the panel's buttons)
 
 
 def validate(trajectory, kin: HexaKinematics, step: float = 0.01) -> None:

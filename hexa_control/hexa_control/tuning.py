@@ -25,7 +25,7 @@ from .pid import PidParams
 __all__ = ["DEFAULT_TAU_C", "RULES", "Tuning", "loop_margins", "simc", "tune", "ultimate_gain", "ziegler_nichols"]
 
 RULES = ("zn", "simc")
-DEFAULT_TAU_C = 0.02  # [s] SIMC's closed-loop time constant for these motors: see README "Position control"
+DEFAULT_TAU_C = 0.02  # [s] SIMC's closed-loop time constant for these motors: see docs/control.md "Tuning"
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@
 hexa_bridge:
   ros__parameters:
     baud: 115200
-    command_timeout: 0.1
+    input_timeout: 0.1
 hexa_supervisor:
   ros__parameters:
     ft_service: /hexa_bridge/zero_ft_sensor   # the board tares its F/T sensor (names.BRIDGE_ZERO_FT_SERVICE)

@@ -9,11 +9,12 @@ version or schema is refused, and the error says which); activate enables the mo
 cleanup closes the port. With ``autostart`` it configures and activates itself, retrying with backoff until the
 port appears. A missing reading is never published as a zero: /joint_states (or the wrench) simply stops, and
 /diagnostics says the board (or the F/T sensor) is silent. /diagnostics also carries the link quality (frames/s,
-CRC errors, sequence gaps, round-trip time), the board's state and fault flags. Each Command frame sent is
-published on names.BRIDGE_VOLTAGE (JointState effort [V], stamped when sent), as the plant publishes what it
-applied. Each command topic has one owner (hexa_msgs_py.ownership): a second publisher latches 0 V on every motor
-until ~/release_commands. Services: ~/estop, ~/estop_reset and ~/zero_ft_sensor (the board tares its F/T sensor,
-"SET ZERO POINT"; the answer carries the offset removed; the call waits for the board's answer, at most TARE_WAIT).
+CRC errors, sequence gaps, round-trip time), the board's state and fault flags. Each Command frame the board
+applied is published on names.BRIDGE_VOLTAGE (JointState effort [V], stamped at its arrival there: see
+hexa_hw_bridge.supervision), as the plant publishes what it applied. Each command topic has one owner
+(hexa_msgs_py.ownership): a second publisher latches 0 V on every motor until ~/release_commands. Services:
+~/estop, ~/estop_reset and ~/zero_ft_sensor (the board tares its F/T sensor, "SET ZERO POINT"; the answer carries
+the offset removed; the call waits for the board's answer, at most TARE_WAIT).
 
 Threads: the serial port is served by a thread of its own that sleeps in select() until bytes arrive or a deadline
 (batch window, keepalive, silence) is due, so a Feedback is published as soon as it is read and the executor
@@ -53,7 +54,7 @@ LEVELS = {"ok": OK, "warning": WARN, "error": ERROR}
 class BridgeNode(LifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_bridge", **kwargs)
-        self._throttles: dict[tuple[str, float], Throttle] = {}
+        self._throttles: dict[tuple[str, float, str], Throttle] = {}
         self._warn_dropped = Throttle(self.get_logger().warning, 1.0)
         self.params = declare(self, BridgeParams, on_change=self._on_params).value
         motors = load_motors()
@@ -80,7 +81,7 @@ class BridgeNode(LifecycleNode):
     def _set_priority(self, priority: int) -> bool:
         """SCHED_FIFO for the calling (executor) thread and the threads it starts. Both threads must have it: the
         I/O thread needs the GIL, and a lower-priority executor thread preempted while holding it would stall
-        the keepalive past the board's watchdog (measured: 20-40 trips in 20 s on a loaded 2-core machine).
+        the keepalive past the board's watchdog (docs/performance.md, Serial bridge, has the trips measured).
         """
         if priority == 0:
             return False
@@ -118,9 +119,12 @@ class BridgeNode(LifecycleNode):
         # one call site per severity: rclpy's logger refuses a call site whose severity changes
         logger = self.get_logger()
         if throttle:
-            key = (level, throttle)
-            if key not in self._throttles:
-                self._throttles[key] = Throttle(logger.error if level == "error" else logger.warning, throttle)
+            key = (level, throttle, text.split(":", 1)[0])   # one per subject
+            if key not in self._throttles:   # (a Throttle calls from its own line: one per severity here)
+                if level == "error":
+                    self._throttles[key] = Throttle(lambda t: logger.error(t), throttle)
+                else:
+                    self._throttles[key] = Throttle(lambda t: logger.warning(t), throttle)
             self._throttles[key](text)
         elif level == "info":
             logger.info(text)

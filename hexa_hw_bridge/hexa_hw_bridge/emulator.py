@@ -244,7 +244,7 @@ class Emulator:
             data = b""
         except OSError:   # EIO: nobody has the slave open (it stays open here, so this is rare)
             data = b""
-        # what the host wrote while this loop slept (or this VM stalled it) was on the wire since the last read: a
+        # what the host wrote while this loop slept (or the host stalled it) was on the wire since the last read: a
         # stall of the emulator must not delay the host's frames into a false watchdog trip
         self._up.send(self.faults_in.apply(data), now, since=self._last_read)
         self._last_read = now

@@ -2,7 +2,7 @@
 
 - **Commands.** One Command frame as soon as the six PIDs have answered a joint state, or ``BATCH_WINDOW`` after
   the first of them, so the loop sees no more delay than the link's; a motor whose command is older than
-  ``command_timeout`` gets 0 V; without commands, a Command of what holds every ``KEEPALIVE`` feeds the board's
+  ``input_timeout`` gets 0 V; without commands, a Command of what holds every ``KEEPALIVE`` feeds the board's
   watchdog.
 - **The board's state.** While active, a board that reports itself off (its watchdog tripped, an Enable lost, a
   reboot) gets Hello and Enable again, at most every ``ENABLE_RETRY``; watchdog trips and reboots (the board
@@ -12,6 +12,10 @@
 - **The link.** A lost port is closed and reopened with exponential backoff; a board that answers with another
   protocol is refused and says which.
 - **Stamps.** Feedback and F/T readings carry the board's latch time, mapped to the host clock (BoardClock).
+- **What the board applied.** Each Feedback names the last Command the board applied (its seq). A Command is
+  reported (``Outputs.voltages``) once a Feedback names it, stamped at its arrival at the board: its send plus its
+  time on the wire, after the Command before it, and within the period between the latch before that Feedback
+  and the Feedback's own. So a host or board that is late shows in the stamps as it happened, to one period.
 
 Every method takes the time ``now`` [s] on the caller's clock; the link is anything with BoardLink's methods
 (open, accept, send, poll, quality, close), so a test can run the board emulator's firmware (board.Board) on a
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 import math
 import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable, Protocol
 
@@ -39,6 +44,9 @@ BATCH_WINDOW = 0.002  # [s] after the first of the six commands, send without th
 ENABLE_RETRY = 0.05   # [s] while active, a board still reporting itself off gets Enable again (a lost Enable)
 KEEPALIVE = 0.01      # [s] without commands, a Command of what holds (stale motors 0 V) feeds the board's watchdog
 BACKOFF_START = 0.2   # [s] first wait before reconnecting; doubles up to backoff_max
+SILENCE_LOG = 1.0     # [s] at most one silence report of the board (and one of the F/T sensor) this often
+UNCONFIRMED = 2000    # Commands kept until a Feedback names them
+UNAPPLIED = 0.1       # [s] a Command no Feedback named this long after its arrival was not applied
 
 
 @dataclass(frozen=True)
@@ -49,7 +57,7 @@ class BridgeParams:
                           read_only=True)
     ft_rate_hz: float = spec(100.0, "the board's F/T reading rate [Hz] (for the silence check); 0: the board has no "
                                     "F/T sensor", low=0.0, high=5000.0, read_only=True)
-    command_timeout: float = spec(0.1, "a motor command older than this [s] is replaced by 0 V", low=0.001,
+    input_timeout: float = spec(0.1, "a motor command older than this [s] is replaced by 0 V", low=0.001,
                                   high=10.0)
     missed_frames: int = spec(3, "Feedback (F/T) periods without a frame before the board (sensor) is reported "
                                  "silent", low=1, high=1000)
@@ -72,14 +80,14 @@ class Outputs(Protocol):
         """The F/T reading [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m, sensor frame) latched at ``stamp``."""
 
     def voltages(self, volts: list[float], stamp: float) -> None:
-        """The six voltages [V] of a Command frame sent at ``stamp``."""
+        """The six voltages [V] of a Command frame the board applied from ``stamp`` on (its arrival there)."""
 
     def tared(self, offset: tuple) -> None:
         """The board tared the F/T sensor, removing ``offset`` [N, N m]."""
 
     def log(self, level: str, text: str, throttle: float = 0.0) -> None:
-        """A report: ``level`` 'info', 'warning' or 'error'; ``throttle`` [s]: one that repeats (at most one such
-        report that often).
+        """A report: ``level`` 'info', 'warning' or 'error'; ``throttle`` [s]: one that repeats (at most one report
+        of the same subject, the text before its first ':', that often).
         """
 
 
@@ -112,8 +120,11 @@ class LinkSupervisor:
         self.status: p.Status | None = None
         self.faults = 0
         self.reconnects = self.watchdog_trips = self.reboots = 0
+        self.silences = self.ft_silences = 0   # times the board (the F/T sensor) went silent
         self._board_clock = BoardClock()
         self._ft_extra = 0.0   # [s] a FeedbackFt's longer time on the wire than a Feedback's
+        self._command_wire = 0.0   # [s] a Command's time on the wire
+        self._forget_commands()
         self.message, self.level = "unconfigured", "warning"
 
     # --- the link -----------------------------------------------------------------------------------------
@@ -132,6 +143,8 @@ class LinkSupervisor:
         self._last_ft = now if self.params.ft_rate_hz > 0 else None
         self._board_clock = BoardClock(transmission=p.frame_size(p.Feedback) * byte_time)
         self._ft_extra = (p.frame_size(p.FeedbackFt) - p.frame_size(p.Feedback)) * byte_time
+        self._command_wire = p.frame_size(p.Command) * byte_time
+        self._forget_commands()
         self.link = link
         self.message, self.level = (f"connected to {self.params.port}: firmware {ack.firmware:#x}, board "
                                     f"{ack.board:#x}"), "ok"
@@ -145,14 +158,17 @@ class LinkSupervisor:
         self.message = why
 
     def send(self, message) -> bool:
+        return self._write(message) is not None
+
+    def _write(self, message) -> int | None:
+        """Send ``message``; its seq, or None without a link (or when it was lost meanwhile)."""
         if self.link is None:
-            return False
+            return None
         try:
-            self.link.send(message)
-            return True
+            return self.link.send(message)
         except LinkLost as err:
             self.lost(err, self._last_now)
-            return False
+            return None
 
     def lost(self, err: Exception, now: float) -> None:
         """The port failed at ``now`` [s]: close it and try again after the backoff."""
@@ -217,16 +233,47 @@ class LinkSupervisor:
                 self._send_command(now)
 
     def _send_command(self, now: float) -> None:
-        """One Command frame with every motor's latest voltage, 0 V where it is older than command_timeout."""
+        """One Command frame with every motor's latest voltage, 0 V where it is older than input_timeout."""
         self._updated.clear()
         self._last_command_sent = now
         if self.link is None or not self.want_active:
             return
-        timeout = self.params.command_timeout
+        timeout = self.params.input_timeout
         volts = [v if now - t <= timeout else 0.0 for v, t in self._commands]
         millivolts = tuple(int(round(1000.0 * max(-self.voltage_limit, min(self.voltage_limit, v)))) for v in volts)
-        if self.send(p.Command(millivolts)):   # what the board applies on arrival [V], stamped when sent
-            self.outputs.voltages([1e-3 * mv for mv in millivolts], now)
+        seq = self._write(p.Command(millivolts))
+        if seq is not None:   # the board applies it on arrival: after the Command before it, one frame time on
+            arrival = max(now, self._wire_free) + self._command_wire   # the wire (other frames neglected)
+            self._wire_free = arrival
+            self._unconfirmed[seq] = (arrival, [1e-3 * mv for mv in millivolts])
+            if len(self._unconfirmed) > UNCONFIRMED:
+                self._unconfirmed.popitem(last=False)
+
+    def _forget_commands(self) -> None:
+        """No Command awaits the board's word (a new link, a rebooted board)."""
+        self._unconfirmed: OrderedDict[int, tuple[float, list[float]]] = OrderedDict()  # seq -> (arrival, volts)
+        self._wire_free = -math.inf      # [s] when the line toward the board is free
+        self._applied_seq: int | None = None
+        self._last_latch = -math.inf     # [s] the stamp of the last Feedback
+
+    def _confirm(self, seq: int, latch: float, applying: bool) -> None:
+        """A Feedback latched at ``latch`` [s] says Command ``seq`` was the last the board applied: report it and
+        those sent before it, each at its arrival within (the latch before, ``latch``]. A Command lost on the wire
+        is reported with them (the board cannot tell it from one it applied and replaced within the period). A
+        board that is not ``applying`` (off, e-stopped, its watchdog tripped) ignores Commands: they are dropped
+        unreported, as is one that no Feedback named ``UNAPPLIED`` after its arrival.
+        """
+        if not applying:
+            self._unconfirmed.clear()
+        elif seq != self._applied_seq and seq in self._unconfirmed:
+            while self._unconfirmed:
+                sent, (arrival, volts) = self._unconfirmed.popitem(last=False)
+                self.outputs.voltages(volts, min(max(arrival, self._last_latch), latch))
+                if sent == seq:
+                    break
+        while self._unconfirmed and next(iter(self._unconfirmed.values()))[0] < latch - UNAPPLIED:
+            self._unconfirmed.popitem(last=False)   # lost on the wire, or the Feedbacks that named it were
+        self._applied_seq, self._last_latch = seq, latch
 
     # --- what arrives -------------------------------------------------------------------------------------
     def serve(self, clock: Callable[[], float]) -> bool:
@@ -276,16 +323,20 @@ class LinkSupervisor:
             self._send_command(now)   # not all six answered, or none: send what holds (keeps the watchdog fed)
         silent = self._last_feedback is not None and \
             now - self._last_feedback > self.params.missed_frames / self.params.rate_hz
-        if silent and not self.silent:
+        if silent and not self.silent:   # (each one counted, reported at most every SILENCE_LOG: a log line costs
+            self.silences += 1           # this thread a millisecond, and a board late by a few frames repeats)
             self.outputs.log("error", f"board silent: no Feedback for {1e3 * (now - self._last_feedback):.0f} ms "
-                                      f"(more than {self.params.missed_frames} frames)")
+                                      f"(more than {self.params.missed_frames} frames; {self.silences} times since "
+                                      f"started)", throttle=SILENCE_LOG)
         self.silent = silent
         ft_silent = self._last_ft is not None and \
             now - self._last_ft > self.params.missed_frames / self.params.ft_rate_hz
         if ft_silent and not self.ft_silent:
+            self.ft_silences += 1
             self.outputs.log("error", f"F/T sensor silent: no reading for {1e3 * (now - self._last_ft):.0f} ms "
                                       f"(more than {self.params.missed_frames} periods of {self.params.ft_rate_hz} "
-                                      f"Hz); nothing is published in its place")
+                                      f"Hz; {self.ft_silences} times since started); nothing is published in its "
+                                      f"place", throttle=SILENCE_LOG)
         self.ft_silent = ft_silent
 
     def _on_faults(self, faults: int, now: float) -> None:
@@ -315,9 +366,13 @@ class LinkSupervisor:
         stamp, rebooted = self._board_clock.observe(fb.time_us, now - self._ft_extra if has_ft else now)
         if rebooted:
             self.reboots += 1
+            self._forget_commands()
             self.outputs.log("warning", "the board rebooted (its clock went back): handshaking again")
             self.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
         self.outputs.joints(np.asarray(fb.counts, dtype=float) * self.resolution, stamp)
+        applying = not fb.faults & (p.FaultFlags.ESTOP | p.FaultFlags.WATCHDOG) and (
+            self.status is None or self.status.state == p.BoardState.ENABLED)
+        self._confirm(fb.command_seq, stamp, applying)
         if has_ft:
             self._last_ft = now
             self.outputs.wrench(np.asarray(fb.wrench_si()), stamp)
@@ -358,7 +413,8 @@ class LinkSupervisor:
     def diagnostics(self, now: float) -> tuple[str, str, dict]:
         """(level 'ok' | 'warning' | 'error', message, values) of the link, the board and the F/T sensor."""
         values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self.reconnects,
-                  "watchdog_trips": self.watchdog_trips, "reboots": self.reboots,
+                  "watchdog_trips": self.watchdog_trips, "reboots": self.reboots, "silences": self.silences,
+                  "ft_silences": self.ft_silences,
                   "dropped_messages": self.dropped, "faults": f"{self.faults:#06x}"}
         level, message = self.level, self.message
         if self.link is not None:

@@ -3,7 +3,7 @@
 Conventions: pose = [x, y, z, alpha, beta, gamma] of {P} in {O} (m, rad), R = Rz(alpha) Ry(beta) Rx(gamma)
 (eq. 1); theta = the six arm angles (rad), positive downward as in eq. (3).
 
-Choices and corrections of the paper, also listed in the README:
+Choices and corrections of the paper, also listed in docs/paper.md:
 
 * Coefficients of eq. (6). Substituting eq. (3) into eq. (5) with d = C_i - A_i gives
   ``a = (h^2 - l^2 - |d|^2) / (2 l)``, ``b = cos(lambda) d_x - sin(lambda) d_y``, ``c = -d_z`` for every chain.

@@ -19,7 +19,7 @@ PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK 
 DIAGNOSTICS = "/diagnostics"               # diagnostic_msgs/DiagnosticArray
 CLOCK = "/clock"                           # rosgraph_msgs/Clock, when the plant publishes simulated time
 APPLIED_VOLTAGE = "/hexa_plant/applied_voltage"  # sensor_msgs/JointState, effort = voltage applied [V]
-BRIDGE_VOLTAGE = "/hexa_bridge/applied_voltage"  # sensor_msgs/JointState, effort = voltage sent to the board [V]
+BRIDGE_VOLTAGE = "/hexa_bridge/applied_voltage"  # sensor_msgs/JointState, effort = voltage the board applied [V]
 # Simulator ground truth, for evaluation only (no controller may subscribe): the true plate pose (frame base_link)
 # and the force the environment exerts on the tool ({O}, N; the point of contact is the tool's tip).
 TRUE_PLATE_POSE = "/hexa_plant/ground_truth/plate_pose"        # geometry_msgs/PoseStamped

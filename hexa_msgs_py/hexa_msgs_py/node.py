@@ -1,9 +1,11 @@
 """What every Hexa node shares: the ``main()`` runner and diagnostics messages."""
 from __future__ import annotations
 
+import contextlib
 import faulthandler
 import sys
 import time
+import weakref
 from collections.abc import Callable
 
 import rclpy
@@ -13,12 +15,13 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
-from . import stop
+from . import qos, stop
 from .lockstep import ClockParams
 from .params import declare
 
 __all__ = ["TEARDOWN_LIMIT", "TEARDOWN_STALL", "declare_clock", "run", "spin_until_signal", "make_executor", "teardown",
-           "diagnostic_array", "now_seconds", "Drops", "Throttle", "OK", "WARN", "ERROR"]
+           "diagnostic_array", "now_seconds", "Drops", "Throttle", "LatestSamples", "sampled_topics", "OK", "WARN",
+           "ERROR"]
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 # [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr
@@ -31,17 +34,30 @@ TEARDOWN_STALL = "Timeout ("   # how faulthandler's dump begins
 
 
 def make_executor(context=None):
-    """The executor our nodes spin on: rclpy's EventsExecutor (about half the CPU of SingleThreaded here)."""
+    """The executor our nodes spin on: rclpy's EventsExecutor (about half the CPU of SingleThreaded here).
+
+    It calls ``faulthandler.enable()``, which needs ``sys.stderr`` to have a file descriptor; where it has none
+    (pytest's capsys, a probe inside a test) the process's own stderr is given instead, where a crash's trace goes.
+    """
     from rclpy.experimental import EventsExecutor
 
-    return EventsExecutor(context=context)
+    with contextlib.redirect_stderr(sys.stderr if _has_fileno(sys.stderr) else sys.__stderr__):
+        return EventsExecutor(context=context)
+
+
+def _has_fileno(stream) -> bool:
+    try:
+        stream.fileno()
+    except (AttributeError, OSError, ValueError):   # io.UnsupportedOperation is an OSError and a ValueError
+        return False
+    return True
 
 
 def spin_until_signal(nodes: list[Node]) -> None:
     """Spin ``nodes`` on one executor until SIGINT or SIGTERM, then destroy them and shut rclpy down.
 
-    rclpy's own signal handlers are off (see :func:`run`): measured here, the EventsExecutor does not return
-    from ``spin()`` when they fire, so a node ignored SIGINT and SIGTERM. Spinning in short slices lets
+    rclpy's own signal handlers are off (see :func:`run`): the EventsExecutor does not return from ``spin()``
+    when they fire, so a node ignored SIGINT and SIGTERM. Spinning in short slices lets
     Python run our handler within 0.1 s.
     """
     stop.install()
@@ -128,6 +144,46 @@ class Throttle:
         if now - self._last >= self.period:
             self._last = now
             self._log(text)
+
+
+_SAMPLED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()   # node -> {topic: type} it samples
+
+
+def sampled_topics(node: Node) -> dict[str, type]:
+    """The topics ``node`` takes through :class:`LatestSamples` (for the interface reference)."""
+    return dict(_SAMPLED.get(node, {}))
+
+
+class LatestSamples:
+    """The newest message of each of ``topics`` ({topic: message type}), taken serialised when asked instead of on
+    arrival: for a viewer that shows a few updates a second of topics published hundreds of times a second.
+
+    The subscriptions belong to a helper node (``<node>_sampler``, in the same context and so the same DDS
+    participant) that no executor waits on: DDS keeps the newest sample in each reader (best effort, depth 1, never
+    holding a publisher back) and :meth:`take` takes it. Subscribed the usual way, rclpy would wake and run a
+    Python callback for every message. The helper has no parameter or type-description services (nobody would
+    answer them) and takes no command-line remapping: the topics are given by their full names.
+    """
+
+    def __init__(self, node: Node, topics: dict[str, type]) -> None:
+        self._node = Node(f"{node.get_name()}_sampler", namespace=node.get_namespace(), context=node.context,
+                          use_global_arguments=False, start_parameter_services=False, enable_rosout=False,
+                          parameter_overrides=[Parameter("start_type_description_service", value=False)])
+        self.topics = dict(topics)
+        _SAMPLED.setdefault(node, {}).update(topics)
+        self._subscriptions = {topic: self._node.create_subscription(kind, topic, lambda _msg: None, qos.SAMPLE_QOS,
+                                                                     raw=True)
+                               for topic, kind in topics.items()}
+
+    def take(self, topic: str) -> bytes | None:
+        """The newest message on ``topic`` since the last take, serialised (CDR), or None."""
+        sub = self._subscriptions[topic]
+        with sub.handle:   # as rclpy's executor takes a message (rclpy has no public take)
+            taken = sub.handle.take_message(sub.msg_type, True)
+        return None if taken is None else taken[0]
+
+    def destroy(self) -> None:
+        self._node.destroy_node()
 
 
 class Drops:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import dataclasses
+import weakref
 from collections.abc import Callable
 from typing import Any
 
@@ -10,7 +11,9 @@ from rclpy.node import Node
 
 from .spec import coerce, from_values, specs
 
-__all__ = ["declare", "ParameterBinding"]
+__all__ = ["declare", "bindings", "ParameterBinding"]
+
+_BINDINGS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()   # node -> its ParameterBindings
 
 
 def _descriptor(name: str, meta: dict) -> ParameterDescriptor:
@@ -40,11 +43,13 @@ class ParameterBinding:
 
     def __init__(self, node: Node, cls, defaults: dict[str, Any] | None = None,
                  on_change: Callable[[Any], None] | None = None) -> None:
-        self._cls = cls
+        self.cls = cls
         self._on_change = on_change
+        # the node's defaults, before its --ros-args: the dataclass's, or the node's own (``defaults``)
+        self.defaults = {name: (defaults or {}).get(name, meta["default"]) for name, meta in specs(cls).items()}
         declared = {}
         for name, meta in specs(cls).items():
-            default = (defaults or {}).get(name, meta["default"])
+            default = self.defaults[name]
             if isinstance(default, tuple):
                 default = list(default)
             declared[name] = node.declare_parameter(name, default, _descriptor(name, meta)).value
@@ -54,14 +59,15 @@ class ParameterBinding:
             raise ValueError(f"{node.get_name()}: {err}") from err
         node.add_on_set_parameters_callback(self._on_set)
         node.add_post_set_parameters_callback(self._post_set)
+        _BINDINGS.setdefault(node, []).append(self)
 
     def _updated(self, params):
         """(the new value or None when no field of ours is set, None or the reason it is refused)."""
         updates = {}
         for p in params:
-            if p.name not in specs(self._cls):
+            if p.name not in specs(self.cls):
                 continue
-            value, reason = coerce(self._cls, p.name, p.value)
+            value, reason = coerce(self.cls, p.name, p.value)
             if reason is not None:
                 return None, reason
             updates[p.name] = value
@@ -82,6 +88,11 @@ class ParameterBinding:
             self.value = new
             if self._on_change is not None:
                 self._on_change(new)
+
+
+def bindings(node: Node) -> list[ParameterBinding]:
+    """The parameter dataclasses ``node`` declared, in order (for the interface reference)."""
+    return list(_BINDINGS.get(node, []))
 
 
 def declare(node: Node, cls, defaults: dict[str, Any] | None = None,

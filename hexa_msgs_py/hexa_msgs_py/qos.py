@@ -1,13 +1,13 @@
 """QoS profiles of the Hexa topics.
 
 Control and state topics are reliable, volatile, keep-last: a lost sample costs a control period, and
-reliable delivery lets a recorder or replay see every message (measured: no loss at 1 kHz on loopback).
+reliable delivery lets a recorder or replay see every message.
 """
 from __future__ import annotations
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ["STATE_QOS", "COMMAND_QOS", "DIAGNOSTICS_QOS", "CLOCK_QOS", "LOCKSTEP_CLOCK_QOS"]
+__all__ = ["SAMPLE_QOS", "STATE_QOS", "COMMAND_QOS", "DIAGNOSTICS_QOS", "CLOCK_QOS", "LOCKSTEP_CLOCK_QOS"]
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
@@ -15,6 +15,10 @@ COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=
                          durability=DurabilityPolicy.VOLATILE)
 DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
+# a viewer's reader of state topics (hexa_msgs_py.node.LatestSamples): the newest sample only, best effort (it
+# matches the reliable publishers and never makes them resend)
+SAMPLE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
+                        durability=DurabilityPolicy.VOLATILE)
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
 # In lockstep /clock is offered reliable (every tick matters to a node that answers ticks; a reliable offer also

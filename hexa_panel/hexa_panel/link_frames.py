@@ -24,12 +24,11 @@ class LinkTransform:
     parent: str
     child: str
     translation: np.ndarray    # (3,) [m] child origin in the parent frame
-    rotation: Rotation         # child axes in the parent frame
+    quaternion: np.ndarray     # (4,) (x, y, z, w): child axes in the parent frame
 
     @property
-    def quaternion(self) -> np.ndarray:
-        """(x, y, z, w)."""
-        return self.rotation.as_quat()
+    def rotation(self) -> Rotation:
+        return Rotation.from_quat(self.quaternion)
 
 
 def link_transforms(kin: HexaKinematics, theta, pose=None) -> list[LinkTransform]:
@@ -42,21 +41,22 @@ def link_transforms(kin: HexaKinematics, theta, pose=None) -> list[LinkTransform
     plate = Rotation.from_euler("ZYX", pose[3:])                   # eq. (1): Rz(alpha) Ry(beta) Rx(gamma)
     A = pose[:3] + plate.apply(np.array(g.plate_joints))            # eq. (2)
     pitch = Rotation.from_euler("y", np.pi / 2)                     # universal_i_b's origin in the URDF
+    arm = Rotation.from_euler("ZY", np.column_stack([-np.asarray(g.arm_angles), theta]))   # Rz(-lambda_i) Ry(theta_i)
+    reach = np.column_stack([g.arm_lengths, np.zeros((6, 2))])      # B_i in the arm frame
+    tip = np.asarray(g.base_joints) + arm.apply(reach)              # B_i, eq. (3)
+    w = arm.inv().apply(A - tip) / np.asarray(g.rod_lengths)[:, None]   # the rods' directions in the arm frames
+    # rod x axis = Ry(u_a) Ry(pi/2) Rz(u_b) x = (-cos u_b sin u_a, sin u_b, -cos u_b cos u_a)
+    fork = Rotation.from_euler("y", np.arctan2(-w[:, 0], -w[:, 2])[:, None])                  # u_a
+    rod = pitch * Rotation.from_euler("z", np.arcsin(np.clip(w[:, 1], -1.0, 1.0))[:, None])   # u_b
+    # one batch per kind of link, then one row each (scipy's per-call overhead dominates six rotations)
+    arm_q, fork_q, rod_q = arm.as_quat(), fork.as_quat(), rod.as_quat()
     out = []
     for i in range(6):
-        arm = Rotation.from_euler("z", -g.arm_angles[i]) * Rotation.from_euler("y", theta[i])
-        tip = g.base_joints[i] + arm.apply([g.arm_lengths[i], 0.0, 0.0])   # B_i, eq. (3)
-        w = arm.inv().apply(A[i] - tip) / g.rod_lengths[i]         # the rod's direction in the arm frame
-        # rod x axis = Ry(u_a) Ry(pi/2) Rz(u_b) x = (-cos u_b sin u_a, sin u_b, -cos u_b cos u_a)
-        u_b = np.arcsin(np.clip(w[1], -1.0, 1.0))
-        u_a = np.arctan2(-w[0], -w[2])
-        out += [LinkTransform("base_link", f"arm_{i + 1}", g.base_joints[i].copy(), arm),
-                LinkTransform(f"arm_{i + 1}", f"fork_{i + 1}", np.array([g.arm_lengths[i], 0.0, 0.0]),
-                              Rotation.from_euler("y", u_a)),
-                LinkTransform(f"fork_{i + 1}", f"rod_{i + 1}", np.zeros(3), pitch * Rotation.from_euler("z", u_b))]
-    ine = g.inertia
-    out += [LinkTransform("base_link", "plate", pose[:3].copy(), plate),
-            LinkTransform("plate", "ft_sensor", np.asarray(ine.ft_sensor_offset, dtype=float), Rotation.identity()),
-            LinkTransform("ft_sensor", "tool", np.asarray(ine.tool_offset, dtype=float) - ine.ft_sensor_offset,
-                          Rotation.identity())]
+        out += [LinkTransform("base_link", f"arm_{i + 1}", np.array(g.base_joints[i], dtype=float), arm_q[i]),
+                LinkTransform(f"arm_{i + 1}", f"fork_{i + 1}", reach[i], fork_q[i]),
+                LinkTransform(f"fork_{i + 1}", f"rod_{i + 1}", np.zeros(3), rod_q[i])]
+    ine, unit = g.inertia, np.array([0.0, 0.0, 0.0, 1.0])
+    out += [LinkTransform("base_link", "plate", pose[:3].copy(), plate.as_quat()),
+            LinkTransform("plate", "ft_sensor", np.asarray(ine.ft_sensor_offset, dtype=float), unit),
+            LinkTransform("ft_sensor", "tool", np.asarray(ine.tool_offset, dtype=float) - ine.ft_sensor_offset, unit)]
     return out

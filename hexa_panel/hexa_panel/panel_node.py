@@ -1,9 +1,10 @@
 """The ``hexa_panel`` node: the operator panel (the paper's Fig. 13) served to a browser.
 
 HTTP and one WebSocket (aiohttp, in a thread of its own) on ``host``:``port``. The node only subscribes, calls
-services and sets parameters: it never publishes to the control loop. The fast topics are taken serialised and
-only the latest of each is converted, ``update_rate_hz`` times a second, into the ``state`` message sent to every
-open page (:mod:`hexa_panel.live`). What a page may ask, and who may: :mod:`hexa_panel.protocol`.
+services and sets parameters: it never publishes to the control loop. The fast topics are sampled: the newest
+message of each is taken and converted ``update_rate_hz`` times a second (:class:`hexa_msgs_py.node.LatestSamples`,
+not a callback per message), into the ``state`` message sent to every open page (:mod:`hexa_panel.live`). What a
+page may ask, and who may: :mod:`hexa_panel.protocol`.
 
 Parameters: ``host`` 127.0.0.1, ``port`` 8080, ``token`` (bound to another address than loopback: empty = a new
 random token, printed at start-up), ``update_rate_hz`` 20.
@@ -31,7 +32,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.node import run
+from hexa_msgs_py.node import LatestSamples, run
 from hexa_msgs_py.params import declare
 from hexa_msgs_py.spec import spec
 
@@ -43,7 +44,7 @@ __all__ = ["PanelParams", "PanelNode", "main", "COMPOSABLE"]
 STATIC = Path(__file__).resolve().parent / "static"
 CALL_TIMEOUT = 5.0   # [s] a service or parameter call unanswered this long is reported as such
 DISCOVERY_WAIT = 3.0  # [s] how long a request waits for its service to be discovered (a graph just started)
-# the fast topics, taken serialised (the latest converted at the update rate)
+# the fast topics, sampled at the update rate
 FAST = {"joints": (JointState, names.JOINT_STATES), "reference": (JointState, names.JOINT_REFERENCE),
         "pose": (PoseStamped, names.PLATE_POSE), "desired": (PoseStamped, names.POSE_DESIRED),
         "wrench": (WrenchStamped, names.FT_WRENCH)}
@@ -67,15 +68,12 @@ class PanelNode(Node):
         self.params = p = declare(self, PanelParams).value
         self.access = Access(p.host, p.port, p.token)
         self.live = LiveState()
-        self._latest: dict[str, bytes] = {}
-        for key, (kind, topic) in FAST.items():
-            self.create_subscription(kind, topic, lambda data, k=key: self._latest.__setitem__(k, data),
-                                     qos.STATE_QOS, raw=True)
+        self._samples = LatestSamples(self, {topic: kind for kind, topic in FAST.values()})
         self.create_subscription(DiagnosticArray, names.DIAGNOSTICS, self.live.on_diagnostics, qos.DIAGNOSTICS_QOS)
         self.create_subscription(DiagnosticArray, "/hexa_supervisor/iteration", self.live.on_iteration,
                                  qos.DIAGNOSTICS_QOS)
-        self._triggers = {a.service: self.create_client(ChangeState if a.transition else Trigger, a.service)
-                          for a in ACTIONS.values()}
+        kinds = {a.service: ChangeState if a.transition else Trigger for a in ACTIONS.values()}
+        self._triggers = {service: self.create_client(kind, service) for service, kind in kinds.items()}
         self._param_clients = {n: AsyncParameterClient(self, n) for n in EDITABLE_NODES}
         self._snapshot = json.dumps(self.live.snapshot())
         self.create_timer(1.0 / p.update_rate_hz, self._update)
@@ -93,10 +91,10 @@ class PanelNode(Node):
 
     # --- the live state (rclpy thread) --------------------------------------------------------------------
     def _update(self) -> None:
-        for key, data in list(self._latest.items()):
-            kind = FAST[key][0]
-            getattr(self.live, f"on_{key}")(deserialize_message(data, kind))
-        self._latest.clear()
+        for key, (kind, topic) in FAST.items():
+            data = self._samples.take(topic)
+            if data is not None:
+                getattr(self.live, f"on_{key}")(deserialize_message(data, kind))
         self._snapshot = json.dumps(self.live.snapshot())
 
     # --- the server (its own thread and event loop) -------------------------------------------------------
@@ -115,7 +113,7 @@ class PanelNode(Node):
             self._error = err
             self._started.set()
             return
-        self._loop.create_task(self._broadcast())
+        self._broadcaster = self._loop.create_task(self._broadcast())
         self._started.set()
         self._loop.run_forever()
 
@@ -237,16 +235,22 @@ class PanelNode(Node):
         return False, f"{request.node} refused {request.name} = {value!r}: {result.reason}"
 
     async def _list_parameters(self) -> dict:
-        """{node: [{name, type, value, read_only, description}]} of the editable nodes that are running."""
+        """{node: [{name, type, value, read_only, description}]} of the editable nodes that are running and answer
+        within CALL_TIMEOUT; the others are left out (the page asks again while some are missing). A loaded host
+        once left one node's reply out for 5 s, and the whole listing failed with it.
+        """
         out = {}
         await self._discovered(lambda: all(c.services_are_ready() for c in self._param_clients.values()))
         for node, client in self._param_clients.items():
             if not client.services_are_ready():
                 continue
-            listed = [n for n in (await self._wait(client.list_parameters())).result.names
-                      if n not in ("use_sim_time", "start_type_description_service")]
-            descriptors = (await self._wait(client.describe_parameters(listed))).descriptors
-            values = (await self._wait(client.get_parameters(listed))).values
+            try:
+                listed = [n for n in (await self._wait(client.list_parameters())).result.names
+                          if n not in ("use_sim_time", "start_type_description_service")]
+                descriptors = (await self._wait(client.describe_parameters(listed))).descriptors
+                values = (await self._wait(client.get_parameters(listed))).values
+            except asyncio.TimeoutError:
+                continue
             out[node] = [{"name": d.name, "type": _TYPE_NAMES.get(v.type, "other"), "value": _value(d.name, v),
                           "read_only": d.read_only, "description": d.description}
                          for d, v in zip(descriptors, values, strict=True)]
@@ -254,6 +258,7 @@ class PanelNode(Node):
 
     def destroy_node(self) -> None:
         async def stop() -> None:
+            self._broadcaster.cancel()
             for ws in list(self._pages):
                 await ws.close()
             await self._runner.cleanup()
@@ -262,6 +267,7 @@ class PanelNode(Node):
             asyncio.run_coroutine_threadsafe(stop(), self._loop).result(5.0)
             self._loop.call_soon_threadsafe(self._loop.stop)
             self._thread.join(5.0)
+        self._samples.destroy()
         super().destroy_node()
 
 

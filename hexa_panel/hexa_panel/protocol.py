@@ -5,7 +5,8 @@ The page talks to the node over one WebSocket, in JSON text messages. From the p
 * ``{"op": "action", "action": A, "id": n, "token": t}``: one of :data:`ACTIONS` (a service call);
 * ``{"op": "set_parameter", "node": N, "name": P, "value": v, "id": n, "token": t}``: a parameter of one of the
   :data:`EDITABLE_NODES`, set through the node's own parameter service (its validation answers);
-* ``{"op": "list_parameters", "id": n}``: the editable nodes' parameters (read-only: no token needed).
+* ``{"op": "list_parameters", "id": n}``: the editable nodes' parameters (read-only: no token needed); a node
+  that is not up or does not answer in time is left out of the reply.
 
 From the node: ``{"type": "state", ...}`` at the update rate (:mod:`hexa_panel.live`), ``{"type": "reply",
 "id": n, "ok": bool, "message": text}`` for each request, ``{"type": "parameters", "id": n, "nodes": {...}}``.
@@ -50,6 +51,8 @@ ACTIONS = {
     "reset_learning": Action("/hexa_supervisor/reset_learning", "reset learning"),
     "reset_collision": Action("/hexa_supervisor/reset_collision", "reset the latched collision"),
     "home": Action("/hexa_plant/reset", "sim: the robot back to home, at rest"),
+    "run_helix": Action("/hexa_trajectory/run_helix", "run the helix of Fig. 14 from home"),
+    "run_touch": Action("/hexa_trajectory/run_touch", "run the touch of Fig. 10: down, a dwell, back up"),
     "estop": Action("/hexa_bridge/estop", "hw: e-stop, every motor at 0 V, latched"),
     "estop_reset": Action("/hexa_bridge/estop_reset", "hw: release the e-stop"),
     "enable": Action("/hexa_bridge/change_state", "hw: activate the bridge (drive the motors)", "activate"),

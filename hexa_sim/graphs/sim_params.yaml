@@ -3,14 +3,14 @@
 # PyBullet plant's unloaded motors, written by
 #   hexa sysid --out identified.yaml && hexa tune --model identified.yaml --ros-params pid.yaml
 # (the same gains `hexa experiment position` uses). Table 2's (the PIDs' defaults, from motors.yaml) are slower:
-# see README "Position control".
+# see docs/control.md "The PID gains of the sim graph".
 hexa_plant:
   ros__parameters:
     physics_rate_hz: 1000.0
     publish_rate_hz: 200.0
     # a stale command is held this long, then 0 V (the arms then sink slowly: the gearbox friction is below their
     # load); holding longer let a frozen PID process's last voltage swing the stiffer loops into oscillation
-    command_timeout: 0.1
+    input_timeout: 0.1
     real_time_factor: 1.0
     wrench_rate_hz: 200.0   # the F/T sensor at the state rate
     environment: free

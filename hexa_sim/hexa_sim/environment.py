@@ -4,7 +4,7 @@ The surface is a plane through (0, 0, ``height``) in {O} whose normal is tilted 
 azimuth ``direction`` (rad about +z; the surface falls toward that azimuth). It is the top face of a static box.
 Its position and stiffness are the simulator's secret: controllers only see the F/T sensor. PyBullet's contact is
 a spring-damper through ERP/CFM (``contactStiffness`` [N/m], ``contactDamping`` [N s/m]); the stiffness actually
-obtained is measured by tests/test_plant.py and reported in the README.
+obtained is measured by tests/test_plant.py and reported in docs/simulation.md.
 """
 from __future__ import annotations
 

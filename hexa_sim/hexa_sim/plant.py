@@ -11,7 +11,7 @@ Replaces the paper's SimMechanics model (Section VI). Built from hexa_descriptio
 - The plate is a free multibody: plate, F/T sensor body (fixed), tool (fixed joint at the sensor's measuring
   face, enabled as a force/torque sensor, with a sphere as its only collision shape).
 - The spherical joints A_i are point-to-point constraints between each rod's end and the plate (OUR CHOICE of
-  closure; the field notes measured 0.01 mm on a four-bar). No other body collides.
+  closure; the closure error it leaves is measured in docs/simulation.md). No other body collides.
 - Gearbox Coulomb friction is a velocity motor with target 0 and a force limit on the rotor joint (the solver
   keeps it stuck below the limit), the motor torque of eqs. (20)-(22) an external torque on the rotor.
 

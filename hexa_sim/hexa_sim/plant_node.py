@@ -6,7 +6,7 @@ F/T sensor and an environment (hexa_sim.plant); ``motor_model``, six independent
 measured).
 
 ``clock: wall``: paced at ``real_time_factor`` on the wall clock; a motor whose last command is older than
-``command_timeout`` gets 0 V, and the diagnostics say so; publishes /clock (simulated time) when ``publish_clock``
+``input_timeout`` gets 0 V, and the diagnostics say so; publishes /clock (simulated time) when ``publish_clock``
 is true. ``clock: lockstep`` (hexa_msgs_py.lockstep): the plant publishes tick k (/clock, /joint_states, the
 wrench, all stamped k / publish_rate_hz) and steps to tick k+1 with the six commands stamped with tick k, once
 all have arrived and no sooner than ``real_time_factor`` allows (0: as fast as the graph answers). It never steps
@@ -70,7 +70,7 @@ class PlantNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_plant", **kwargs)
         self.lockstep = declare_clock(self, sim_time=False)   # the plant is the clock
-        self._binding = declare(self, PlantParams)  # command_timeout and lockstep_timeout change live
+        self._binding = declare(self, PlantParams)  # input_timeout and lockstep_timeout change live
         p = self.params
         p.check_clock(self.lockstep)
         self._steps_per_tick = p.steps_per_tick
@@ -102,7 +102,7 @@ class PlantNode(Node):
         self._tick = 0
         self.create_timer(1.0, self._publish_diagnostics)
         # Pacing to absolute deadlines: the EventsExecutor's timers re-arm from the end of the callback
-        # (measured: 170 Hz from a 200 Hz timer) and a separate pacing thread waits for the GIL, so a timer
+        # (a 200 Hz timer then ticks slower than 200 Hz) and a separate pacing thread waits for the GIL, so a timer
         # at a quarter of the period checks the deadline and ticks when it is due.
         rate = p.publish_rate_hz * p.real_time_factor
         self._period = 1.0 / rate if rate > 0 else 0.0
@@ -152,7 +152,7 @@ class PlantNode(Node):
         """One publish period of simulation ending at ``now`` [s, node clock]."""
         if self._broken is not None:
             return  # stopped until a reset; the diagnostics say why
-        timeout = self.params.command_timeout
+        timeout = self.params.input_timeout
         self._timed_out = [t is None or now - t > timeout for t in self._last_command]
         for i, t in enumerate(self._last_command):
             if t is not None and self._timed_out[i]:

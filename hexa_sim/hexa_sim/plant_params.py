@@ -25,7 +25,7 @@ class PlantParams:
     wrench_rate_hz: float = spec(100.0, "clock wall: rate of /ft_sensor/wrench and /hexa_plant/applied_voltage [Hz] "
                                                   "(lockstep: every tick)",
                                  low=1.0, high=2000.0, read_only=True)
-    command_timeout: float = spec(0.1, "clock wall: a motor without a fresh command for this long gets 0 V [s]",
+    input_timeout: float = spec(0.1, "clock wall: a motor without a fresh command for this long gets 0 V [s]",
                                   low=0.001, high=10.0)
     real_time_factor: float = spec(1.0, "simulated seconds per wall second (lockstep: at most; 0 = as fast as the "
                                         "graph answers)", low=0.0, high=100.0, read_only=True)

@@ -1,18 +1,18 @@
-"""``ros2 launch hexa_sim sim.launch.py [backend:=motor_model] [clock:=wall] [real_time_factor:=0]`` on a full
+"""``ros2 launch hexa_sim sim.launch.py [backend:=motor_model] [clock:=wall] [real_time_factor:=0] ...`` on a full
 ROS 2 install.
 
-Reads the same graph file as ``hexa launch sim`` (hexa_sim/graphs/sim.yaml), so both start the same nodes
-with the same names, parameters and remappings.
+Reads the same graph file as ``hexa launch sim`` (hexa_sim/graphs/sim.yaml), its arguments and their defaults
+included, so both start the same nodes with the same names, parameters and remappings.
 """
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-from hexa_msgs_py.graph import load_graph
+from hexa_cli.graph import graph_arguments, load_graph
 
 GRAPH = "sim"
-ARGUMENTS = {"backend": "motor_model", "clock": "lockstep", "real_time_factor": "1.0"}
+ARGUMENTS = graph_arguments(GRAPH)
 
 
 def _nodes(context):

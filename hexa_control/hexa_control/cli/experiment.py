@@ -158,10 +158,10 @@ def _run_slope(args: argparse.Namespace) -> int:
 
         from hexa_kinematics import HexaKinematics
 
-        from ..experiments.contact_experiment import slope_figures, slope_setup, z_impedance
+        from ..experiments.contact_experiment import slope_config, slope_figures, z_impedance
         from ..experiments.contact_graph import run_hw_trial
 
-        setup = slope_setup()
+        setup = slope_config()
         with tempfile.TemporaryDirectory() as tmp:
             run = run_hw_trial(args.bag or Path(tmp) / "slope_bag", setup,
                                z_impedance(HexaKinematics(), damping, stiffness, force), baud=args.baud)

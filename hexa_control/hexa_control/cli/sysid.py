@@ -77,13 +77,13 @@ def _run(args: argparse.Namespace) -> int:
         runs = [(s, fit_motor_model(s, input_delay=args.input_delay)) for s in read_bag(args.bag, motors)]
         source = f"bag {args.bag}"
     elif args.source == "ros":
-        from hexa_msgs_py.cli._ros import ros_session
+        from hexa_cli._ros import ros_session
 
         from .topic_io import TopicMotorIO
 
         chirp = replace(study.assembled, **overrides)
         with ros_session("hexa_sysid") as session:
-            io = TopicMotorIO(session, args.period, wire_delay=args.wire_delay)
+            io = TopicMotorIO(session, args.period)
             io.wait_ready()
             runs = []
             for i in motors:
@@ -137,9 +137,6 @@ def register(sub) -> None:
     parser.add_argument("--input-delay", type=float, default=0.0,
                         help="--bag, or --source ros without an applied-voltage topic: how long after a state its "
                              "command takes effect [s]")
-    parser.add_argument("--wire-delay", type=float, default=0.0021,
-                        help="--source ros through the bridge: from a Command frame's send to its arrival at the board "
-                             "[s] (24 bytes: 2.1 ms at 115200 baud, 0.24 ms at 1 Mbaud)")
     for name, unit in (("amplitude", "V"), ("bias", "V"), ("hold-gain", "V/rad"), ("f-start", "Hz"),
                        ("f-end", "Hz"), ("duration", "s")):
         parser.add_argument(f"--{name}", type=float, help=f"sweep {name} [{unit}] (default: the study's)")

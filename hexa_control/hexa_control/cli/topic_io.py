@@ -3,11 +3,11 @@
 robot; the motor PID nodes must not run meanwhile (they command the same topics).
 
 It also logs every state and every /hexa_plant/applied_voltage message (the voltage the plant held over the period
-that ends at its stamp) or, through the bridge, every /hexa_bridge/applied_voltage message (a Command frame's
-voltages, stamped when sent; the board applies them on arrival, ``wire_delay`` later), so
-:meth:`TopicMotorIO.applied_sweep` can give the fit what the motor really got: on a loaded machine this process is
-sometimes late, and then the plant holds a command longer than this process thinks, or applies 0 V after its
-command timeout (measured on a loaded 2-core machine: a and c 20-48 % low from the commanded log).
+that ends at its stamp) or, through the bridge, every /hexa_bridge/applied_voltage message (a Command frame the
+board applied, stamped at its arrival there), so :meth:`TopicMotorIO.applied_sweep` can give the fit what the motor
+really got: on a loaded machine this process is sometimes late, and then the plant holds a command longer than this
+process thinks, or applies 0 V after its command timeout, and a fit of the commanded log comes out with a and c too
+low (docs/control.md, Identification).
 """
 from __future__ import annotations
 
@@ -16,8 +16,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.qos import QoSProfile
 from sensor_msgs.msg import JointState
 
+from hexa_cli._ros import RosSession
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.cli._ros import RosSession
 from hexa_msgs_py.convert import MessageError, command_to_msg, msg_to_joints, stamp_to_seconds
 
 from ..sysid import Sweep
@@ -33,14 +33,13 @@ class TopicMotorIO:
     nominal period. A state stream that stops raises TimeoutError, naming the topic.
     """
 
-    def __init__(self, session: RosSession, period: float = 0.005, timeout: float = 1.0,
-                 wire_delay: float = 0.0) -> None:
-        self.session, self.period, self.timeout, self.wire_delay = session, period, timeout, wire_delay
+    def __init__(self, session: RosSession, period: float = 0.005, timeout: float = 1.0) -> None:
+        self.session, self.period, self.timeout = session, period, timeout
         self._latest: tuple[float, np.ndarray] | None = None
         self._read_stamp = -np.inf
         self.states: dict[float, np.ndarray] = {}   # stamp [s] -> positions [rad]
         self.applied: dict[float, np.ndarray] = {}  # stamp [s] -> voltages held over the period ending then [V]
-        self.sent: dict[float, np.ndarray] = {}     # stamp [s] -> voltages the bridge sent then [V]
+        self.arrived: dict[float, np.ndarray] = {}  # stamp [s] -> voltages the board applied from then on [V]
         self._span = []                             # stamps read since begin()
         node = session.node
         self._pubs = [node.create_publisher(JointState, names.motor_command(i + 1), qos.COMMAND_QOS) for i in range(6)]
@@ -49,7 +48,8 @@ class TopicMotorIO:
                           durability=qos.STATE_QOS.durability)
         node.create_subscription(JointState, names.JOINT_STATES, self._on_state, deep)
         node.create_subscription(JointState, names.APPLIED_VOLTAGE, lambda m: self._on_voltage(self.applied, m), deep)
-        node.create_subscription(JointState, names.BRIDGE_VOLTAGE, lambda m: self._on_voltage(self.sent, m), deep)
+        node.create_subscription(JointState, names.BRIDGE_VOLTAGE, lambda m: self._on_voltage(self.arrived, m),
+                                 deep)
         node.create_subscription(DiagnosticArray, names.DIAGNOSTICS, self._on_diagnostics, qos.DIAGNOSTICS_QOS)
         self.watchdog_trips = 0   # the bridge's count (its /diagnostics, 1 Hz): a trip means the motors were off
 
@@ -94,32 +94,30 @@ class TopicMotorIO:
         """Start a new log (call before each sweep)."""
         self.states.clear()
         self.applied.clear()
-        self.sent = dict(sorted(self.sent.items())[-1:])   # the frame in effect when the sweep starts
+        self.arrived = dict(sorted(self.arrived.items())[-1:])   # the frame in effect when the sweep starts
         self._span: list[float] = []
 
     def applied_sweep(self, motor: int) -> Sweep | None:
         """The sweep of ``motor`` (0-based) since :meth:`begin`, rebuilt from the logs: every state from the first to
         the last one read, each with the voltage applied from it to the next: the plant's applied message stamped at
-        the next state or, through the bridge, the time average over that period of the frames sent, each in
-        effect from its arrival at the board: ``wire_delay`` (a frame's time on the wire) after its send, or after
-        the frame before it arrived when they were sent faster than the line carries them (a late sweep loop
-        catching up). The states before the first frame logged are dropped. None when neither log covers the
-        sweep.
+        the next state or, through the bridge, the time average over that period of the frames the board applied,
+        each in effect from its arrival (its stamp). The states before the first frame logged are dropped. None
+        when neither log covers the sweep.
         """
         if len(self._span) < 2:
             return None
         stamps = np.array(sorted(t for t in self.states if self._span[0] <= t <= self._span[-1]))
         if len(stamps) >= 2 and all(t in self.applied for t in stamps[1:]):
             voltage = np.array([self.applied[t][motor] for t in stamps[1:]])
-        elif self.sent:
-            sent = sorted(self.sent.items())
-            stamps = stamps[stamps >= sent[0][0] + self.wire_delay]   # from the first frame logged on
+        elif self.arrived:
+            arrived = sorted(self.arrived.items())
+            stamps = stamps[stamps >= arrived[0][0]]   # from the first frame logged on
             if len(stamps) < 2:
                 return None
-            t_sent = _arrivals(np.array([t for t, _ in sent]), self.wire_delay)
-            v_sent = np.array([v[motor] for _, v in sent])
-            voltage = np.array([_mean_held(t_sent, v_sent, a, b) for a, b in zip(stamps[:-1], stamps[1:],
-                                                                                    strict=True)])
+            t_arrived = np.array([t for t, _ in arrived])
+            v_arrived = np.array([v[motor] for _, v in arrived])
+            voltage = np.array([_mean_held(t_arrived, v_arrived, a, b) for a, b in zip(stamps[:-1], stamps[1:],
+                                                                                          strict=True)])
         else:
             return None
         return Sweep(motor=motor, time=stamps[:-1] - stamps[0], voltage=voltage,
@@ -129,17 +127,6 @@ class TopicMotorIO:
         stamp = self.session.node.get_clock().now().to_msg()
         for pub, joint, v in zip(self._pubs, names.JOINT_NAMES, np.asarray(voltage, dtype=float), strict=True):
             pub.publish(command_to_msg(joint, float(v), stamp))
-
-
-def _arrivals(sent: np.ndarray, wire: float) -> np.ndarray:
-    """When frames sent at ``sent`` [s] (sorted) are whole at the far end of a line that takes ``wire`` [s] a
-    frame, one after another: a[k] = max(sent[k], a[k-1]) + wire.
-    """
-    out = np.empty_like(sent)
-    free = -np.inf
-    for k, t in enumerate(sent):
-        free = out[k] = max(t, free) + wire
-    return out
 
 
 def _mean_held(t: np.ndarray, v: np.ndarray, a: float, b: float) -> float:

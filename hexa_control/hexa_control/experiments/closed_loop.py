@@ -1,6 +1,6 @@
 """The lockstep sim graph in one process: the nodes' own core classes on the graph's schedule (no DDS).
 
-:class:`ClosedLoop` is built from a graph (``hexa_msgs_py.graph``: the same params file and overrides a launch
+:class:`ClosedLoop` is built from a graph (``hexa_cli.graph``: the same params file and overrides a launch
 uses) and runs, tick by tick, what the lockstep graph runs (see hexa_msgs_py.lockstep):
 
 1. the plant's tick k: /joint_states (encoders, rotor velocities) and the F/T reading, stamped t_k = k / rate;
@@ -25,12 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
+from hexa_cli.graph import Graph, load_graph, node_parameters, override
 from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_kinematics.kinematics_step import KinematicsStep
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import ns_to_stamp, stamp_to_seconds, wire_pose
-from hexa_msgs_py.graph import Graph, load_graph, node_parameters, override
 from hexa_msgs_py.spec import from_values
 from hexa_sim.plant import HexaPlant
 from hexa_sim.plant_params import PlantParams

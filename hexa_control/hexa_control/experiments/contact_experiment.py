@@ -33,8 +33,8 @@ from ..impedance import ImpedanceParams, impedance_defaults
 from ..safety import SafetyParams
 from .closed_loop import ClosedLoop
 
-__all__ = ["TouchTrial", "ContactSetup", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
-           "run_slope", "slope_figures", "slope_setup", "trial_run"]
+__all__ = ["TouchTrial", "ContactConfig", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
+           "run_slope", "config_parameters", "slope_figures", "slope_config", "trial_run"]
 
 SETTLE = 0.3  # [s] at home before the tare
 Z_FORCE = (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # the touch and the slope: z force-controlled, the rest position
@@ -87,7 +87,7 @@ class TouchTrial:
 
 
 @dataclass(frozen=True)
-class ContactSetup:
+class ContactConfig:
     """Everything a contact run needs but the impedance: the trial, the obstacle and the supervisor's settings."""
 
     trial: TouchTrial = field(default_factory=TouchTrial)
@@ -100,14 +100,21 @@ class ContactSetup:
     ft_noise_scale: float = 1.0
 
 
-def contact_parameters(setup: ContactSetup, impedance: ImpedanceParams, ilc: IlcParams,
+def config_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: IlcParams) -> dict[str, dict]:
+    """The sim graph's parameters ({node: {name: value}}) of ``setup`` but its trials: the plant's obstacle and F/T
+    noise, the supervisor's impedance, learning, safety and approach.
+    """
+    return {"hexa_plant": PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale},
+            "hexa_supervisor": (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
+                                | to_values(setup.supervisor) | to_values(setup.approach))}
+
+
+def contact_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: IlcParams,
                        trials: int) -> dict[str, dict]:
     """The sim graph's parameters ({node: {name: value}}) of ``trials`` trials of ``setup``."""
     params = setup.trial.parameters(load_geometry().home_pose, trials)
-    params["hexa_plant"] |= PlantParams.environment_values(setup.environment) | {
-        "ft_noise_scale": setup.ft_noise_scale}
-    params["hexa_supervisor"] |= (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
-                                  | to_values(setup.supervisor) | to_values(setup.approach))
+    for node, values in config_parameters(setup, impedance, ilc).items():
+        params[node] |= values
     return params
 
 
@@ -164,14 +171,14 @@ def z_impedance(kinematics: HexaKinematics, damping: float, stiffness: float, fo
                               force_desired=(0.0, 0.0, force, 0.0, 0.0, 0.0))
 
 
-def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, setup: ContactSetup | None = None,
+def run_ilc(initial: float, ilc: IlcParams | None = None, iterations: int = 40, setup: ContactConfig | None = None,
             keep=(1, 10, 20, 40), kinematics: HexaKinematics | None = None, progress=None,
             force_desired: float = 0.0) -> IlcRun:
     """``iterations`` touch trials learning B_d and K_d of z from B_d^1 = K_d^1 = ``initial`` in the paper's units
     (N s/mm, N/mm; x 1000 in SI) toward f_d = ``force_desired`` [N] up on the plate (the paper's: 0).
     ``progress(k)`` is called after each iteration.
     """
-    setup = setup or ContactSetup()
+    setup = setup or ContactConfig()
     kin = kinematics or HexaKinematics()
     imp = z_impedance(kin, 1000.0 * initial, 1000.0 * initial, force_desired)
     start = time.perf_counter()
@@ -206,12 +213,12 @@ SLOPE_TRIAL = TouchTrial(moves=((0.0, 0.0, -0.014, 0.0, 0.0, 0.0), (0.03, 0.0, -
 SLOPE = Environment(kind="slope", height=-0.337, slope=0.1)
 
 
-def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setup: ContactSetup | None = None,
+def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setup: ContactConfig | None = None,
               kinematics: HexaKinematics | None = None) -> SlopeRun:
     """Fig. 25: touch the slope (z force-controlled with B_d, K_d [SI] toward f_d = ``force_desired`` [N] up on the
     plate), slide 30 mm along +x and back with x, y and the orientation position-controlled; learning off.
     """
-    setup = slope_setup(setup)
+    setup = slope_config(setup)
     kin = kinematics or HexaKinematics()
     imp = z_impedance(kin, damping, stiffness, force_desired)
     trial = setup.trial
@@ -220,9 +227,9 @@ def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setu
     return slope_figures(trial_run(loop, trial.start(0), trial.start(0) + trial.duration), trial)
 
 
-def slope_setup(setup: ContactSetup | None = None) -> ContactSetup:
+def slope_config(setup: ContactConfig | None = None) -> ContactConfig:
     """The slope's setup (Fig. 25's trial on SLOPE unless given), learning off."""
-    setup = setup or ContactSetup(trial=SLOPE_TRIAL, environment=SLOPE)
+    setup = setup or ContactConfig(trial=SLOPE_TRIAL, environment=SLOPE)
     return replace(setup, supervisor=replace(setup.supervisor, learning=False))
 
 

@@ -23,24 +23,24 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 
+from hexa_cli.bag import BagRecorder
+from hexa_cli.graph import Graph, load_graph, override
+from hexa_cli.launch import Launcher
+from hexa_cli.probe import Probe, call_trigger
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.bag import BagRecorder
-from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import stamp_to_seconds
-from hexa_msgs_py.graph import Graph, load_graph, override
-from hexa_msgs_py.probe import Probe, call_trigger
 from hexa_sim.plant_params import PlantParams
 
 from ..ilc import IlcParams
 from ..impedance import ImpedanceParams
 from .bag_report import IMPEDANCE_TOPIC, read_bag
 from .closed_loop import experiment_graph
-from .contact_experiment import ContactSetup, TrialRun, contact_parameters, z_impedance
+from .contact_experiment import ContactConfig, TrialRun, contact_parameters, z_impedance
 from .report import resample
 
 __all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "run_contact_graph", "emulator_arguments",
-           "hw_contact_graph", "hw_setup", "bag_trial_on_ft", "run_hw_trial"]
+           "hw_contact_graph", "hw_config", "bag_trial_on_ft", "run_hw_trial"]
 
 TARGETS = ("sim", "hw")
 HW_START_DELAY = 3.0   # [s] the trajectory holds home this long on the hw path (bridge connected, PIDs at home)
@@ -52,7 +52,7 @@ BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.P
               names.TRUE_CONTACT_FORCE, "/hexa_supervisor/impedance", ITERATION_TOPIC)
 
 
-def emulator_arguments(setup: ContactSetup) -> list[str]:
+def emulator_arguments(setup: ContactConfig) -> list[str]:
     """hexa_board_emulator's options for the robot of ``setup``: the PyBullet plant, its obstacle and F/T noise."""
     values = PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale}
     return ["--plant", "pybullet"] + [a for k, v in values.items() for a in ("--" + k.replace("_", "-"), str(v))]
@@ -69,13 +69,13 @@ def hw_contact_graph(directory: Path, link: Path, params: dict, baud: int = 1152
     return override(load_graph("hw", {"port": str(link), "panel": "false"}), directory, params)
 
 
-def hw_setup(setup: ContactSetup) -> ContactSetup:
+def hw_config(setup: ContactConfig) -> ContactConfig:
     """``setup`` on the hardware path: the trajectory holds home HW_START_DELAY first."""
     return replace(setup, trial=replace(setup.trial, start_delay=HW_START_DELAY))
 
 
 @contextlib.contextmanager
-def _hardware(directory: Path, setup: ContactSetup, params: dict, baud: int, node_log, link_faults=()):
+def _hardware(directory: Path, setup: ContactConfig, params: dict, baud: int, node_log, link_faults=()):
     """The emulated robot of ``setup`` (and ``link_faults``, the emulator's fault options) and the hw graph on its
     tty; yields the graph and when to tare [s from the first x_d].
     """
@@ -105,7 +105,7 @@ def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> f
 
 
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
-                      setup: ContactSetup | None = None, timeout: float = 120.0, echo=print,
+                      setup: ContactConfig | None = None, timeout: float = 120.0, echo=print,
                       node_log=lambda line: None, force_desired: float = 0.0, target: str = "sim",
                       baud: int = 115200, bit_error_rate: float = 0.0) -> list[dict[str, str]]:
     """Launch the graph of ``target`` (TARGETS), run ``trials`` learning trials from B_d^1 = K_d^1 = ``initial``
@@ -116,9 +116,9 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
     """
     if target not in TARGETS:
         raise ValueError(f"target must be one of {TARGETS}, got {target!r}")
-    setup = setup or ContactSetup()
+    setup = setup or ContactConfig()
     if target == "hw":
-        setup = hw_setup(setup)
+        setup = hw_config(setup)
     imp = z_impedance(HexaKinematics(), 1000.0 * initial, 1000.0 * initial, force_desired)
     params = contact_parameters(setup, imp, ilc or IlcParams(), trials)
     probe = Probe({ITERATION_TOPIC: DiagnosticArray} | ({names.POSE_DESIRED: PoseStamped} if target == "hw" else {}))
@@ -174,12 +174,12 @@ def bag_trial_on_ft(series: dict, start: float, end: float) -> TrialRun:
                        true_force=np.full((n, 3), np.nan), damping=impedance[:, 2], stiffness=impedance[:, 8])
 
 
-def run_hw_trial(bag: Path, setup: ContactSetup, impedance: ImpedanceParams, echo=print, node_log=lambda line: None,
+def run_hw_trial(bag: Path, setup: ContactConfig, impedance: ImpedanceParams, echo=print, node_log=lambda line: None,
                  baud: int = 115200, timeout: float = 60.0) -> TrialRun:
     """One trial of ``setup`` (HW_START_DELAY first, learning as set) with ``impedance`` through the hardware path,
     recorded in ``bag`` (a new directory), judged from the bag.
     """
-    setup = hw_setup(setup)
+    setup = hw_config(setup)
     params = contact_parameters(setup, impedance, IlcParams(), 1)
     probe = Probe({names.POSE_DESIRED: PoseStamped})
     try:

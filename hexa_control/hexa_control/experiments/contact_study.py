@@ -13,7 +13,7 @@ from hexa_sim.environment import Environment
 
 from ..ilc import IlcParams
 from . import report
-from .contact_experiment import SLOPE, ContactSetup, IlcRun, SlopeRun, run_ilc, run_slope
+from .contact_experiment import SLOPE, ContactConfig, IlcRun, SlopeRun, run_ilc, run_slope
 from .position_study import write_csv
 
 __all__ = ["PAPER_TABLE4", "PAPER_SLOPE", "UNKNOWN_ENVIRONMENTS", "ContactStudy", "format_contact_tables",
@@ -57,7 +57,7 @@ def run_contact_study(iterations: int = 40, improved_iterations: int = 15, progr
         env = Environment(kind="flat", height=height, stiffness=stiffness)
         progress(f"ILC (normalised) on an obstacle of {stiffness:.0f} N/m at z = {height * 1e3:.0f} mm ...")
         study.environments.append((env, run_ilc(1.0, IlcParams(law="normalised"), improved_iterations,
-                                                ContactSetup(environment=env), keep=(), kinematics=kin,
+                                                ContactConfig(environment=env), keep=(), kinematics=kin,
                                                 progress=lambda k: tick and tick())))
     last = study.ilc[("gradient", 1.0)].logs[-1]
     study.slope_impedance = (float(last.next_damping[2]), float(last.next_stiffness[2]))

@@ -2,8 +2,8 @@
 plant's experiments in-process (F/T tare, contact stiffness, the drift of a stopped motor), the position-control
 study (identification, tuning, the helix in each PID mode in-process and through the graph), the force-control
 study (the impedance learning of Table 4, unknown obstacles, the slope of Fig. 25) and learning trials through the
-graph recorded in a bag whose figures ``hexa report`` rebuilds; then report/index.md with every table beside the
-paper's values and every figure.
+graph recorded in a bag whose figures ``hexa report`` rebuilds; screenshots of the operator panel during a touch
+and the helix; then report/index.md with every table beside the paper's values and every figure.
 """
 from __future__ import annotations
 
@@ -18,12 +18,13 @@ import yaml
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
+from hexa_cli.graph import load_graph, override
+from hexa_cli.launch import Launcher
+from hexa_cli.probe import Probe
 from hexa_kinematics import HexaKinematics
 from hexa_kinematics import demo as kinematics_demo
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.launch import Launcher
-from hexa_msgs_py.graph import load_graph, override
-from hexa_msgs_py.probe import Probe
+from hexa_panel.browser import panel_screenshots
 from hexa_sim import plant_experiments as exp
 from hexa_sim.environment import Environment
 from hexa_sim.plant import HexaPlant, PlantConfig
@@ -32,6 +33,7 @@ from ..cli.experiment import run_contact, run_position
 from ..ilc import IlcParams
 from ..supervisor_runtime import iteration_values
 from .bag_report import read_bag, write_bag_report
+from .contact_experiment import ContactConfig, config_parameters, z_impedance
 from .contact_graph import run_contact_graph
 from .contact_study import format_contact_tables
 from .motor_experiments import settle_stop_drift
@@ -153,6 +155,8 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
                        f"{float(t['peak_force']):.2f} N, final {float(t['final_force']):.3f} N" for t in graph_trials)
     agreement = ("its iteration logs equal the in-process run's, value for value" if not differing else
                  f"its iteration logs DIFFER from the in-process run's in trials {differing}")
+    panel = "\n".join(f"![{name}]({name})" for name in ("panel_touch.png", "panel_helix.png")
+                      if (folder / name).exists())
     figures = ["helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png", "position_sysid.png",
                "position_steps.png", "position_helix.png", "ilc_force.png", "ilc_parameters.png", "slope.png",
                "bag_contact.png", "touch.png"]
@@ -160,7 +164,7 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
 
 Made by `make demo` in {wall / 60:.1f} min. Paper: B.-P. Huynh, C.-W. Wu, Y.-L. Kuo, Force/Position Hybrid Control
 for a Hexa Robot Using Gradient Descent Iterative Learning Control Algorithm, IEEE Access 7, 2019. Units: SI unless
-a column says otherwise; Table 4 prints B_d, K_d in the paper's N s/mm, N/mm. What we chose and corrected: README.
+a column says otherwise; Table 4 prints B_d, K_d in the paper's N s/mm, N/mm. Choices and corrections: docs/paper.md.
 
 ## The sim graph: one helix over DDS
 RMS plate error after the first second: {helix[0] * 1e3:.2f} mm by the encoders' FK, {helix[1] * 1e3:.2f} mm true.
@@ -192,11 +196,18 @@ The {GRAPH_SET[0]} law from B_d^1 = K_d^1 = {GRAPH_SET[1]:g} through the lockste
 ```
 
 ## The touch task (`hexa experiment touch`, beyond the paper)
-The guarded approach learns where the surface is and how fast to meet it, then holds f_d (README "The touch";
+The guarded approach learns where the surface is and how fast to meet it, then holds f_d (docs/control.md "The touch";
 `touch.png`: the force over iterations 1, 5 and 15, and the figures per iteration):
 ```
 {format_touch(touch)}
 ```
+
+## The operator panel (Fig. 13 in the browser)
+The sim graph with the obstacle and the impedance the graph's learning ended with, driven from the panel's page
+(headless Chromium): SET ZERO POINT, start learning, run the touch (3 s in: the dwell at the bottom), stop learning
+once it has ended (the iteration row), run the helix (5 s in).
+
+{panel}
 
 ## Figures
 """ + "\n".join(f"![{name}]({name})" for name in figures if (folder / name).exists()) + "\n"
@@ -239,6 +250,12 @@ def main(argv: list[str] | None = None) -> None:
     print("the graph's iteration logs equal the in-process ones, value for value" if not differing else
           f"the graph's iteration logs differ from the in-process ones in trials {differing}")
     for f in write_bag_report(read_bag(bag), args.report):
+        print(f"report: {f.resolve()}")
+    print()
+    print("the operator panel in a browser, during a touch and the helix ...", flush=True)
+    learnt = graph_trials[-1]
+    impedance = z_impedance(HexaKinematics(), float(learnt["next_damping"]), float(learnt["next_stiffness"]))
+    for f in panel_screenshots(args.report, config_parameters(ContactConfig(), impedance, IlcParams(law=GRAPH_SET[0]))):
         print(f"report: {f.resolve()}")
     print()
     print("the touch task (hexa experiment touch, its defaults) ...", flush=True)

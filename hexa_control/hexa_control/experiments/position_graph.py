@@ -13,11 +13,11 @@ import numpy as np
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
+from hexa_cli.launch import Launcher
+from hexa_cli.probe import Probe
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
-from hexa_msgs_py.cli.launch import Launcher
 from hexa_msgs_py.convert import msg_to_joints, msg_to_pose, stamp_to_ns
-from hexa_msgs_py.probe import Probe
 
 from ..pid import PidParams
 from ..position_loop import LoopParams

@@ -14,7 +14,7 @@ from ..ilc import IlcParams
 from .bag_report import read_bag
 from .contact_experiment import TrialRun
 from .contact_graph import run_contact_graph
-from .touch_task import TouchRecord, TouchTask, touch_record, touch_setup
+from .touch_task import TouchRecord, TouchTask, touch_config, touch_record
 
 __all__ = ["bag_trial", "run_touch_graph"]
 
@@ -47,7 +47,7 @@ def run_touch_graph(task: TouchTask, bag: Path, echo=print, node_log=lambda line
     """The task's learning through the launched lockstep graph, recorded in ``bag`` (a new directory); one record
     per iteration, judged from the bag.
     """
-    setup = touch_setup(task)
+    setup = touch_config(task)
     logs = run_contact_graph(bag, task.initial, IlcParams(law=task.law), task.iterations, setup, echo=echo,
                              node_log=node_log, force_desired=task.force_desired)
     series = read_bag(bag).series

@@ -22,10 +22,10 @@ from hexa_sim.environment import Environment
 from ..approach import ApproachParams
 from ..ilc import IlcParams
 from .closed_loop import ClosedLoop
-from .contact_experiment import SETTLE, ContactSetup, IlcRun, TrialRun, contact_parameters, run_ilc, z_impedance
+from .contact_experiment import SETTLE, ContactConfig, IlcRun, TrialRun, contact_parameters, run_ilc, z_impedance
 
 __all__ = ["FINAL_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool", "tool_at_rest",
-           "touch_record", "touch_setup", "run_touch"]
+           "touch_record", "touch_config", "run_touch"]
 
 FINAL_WINDOW = 0.5   # [s] at the end of a trial: the final force is F_z's mean over it (as the learning's)
 SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged over it
@@ -69,7 +69,7 @@ def tool_at_rest(kinematics: HexaKinematics | None = None) -> float:
     loops' static error under gravity (about 1 mm).
     """
     kin = kinematics or HexaKinematics()
-    setup = ContactSetup(environment=Environment(kind="free"))
+    setup = ContactConfig(environment=Environment(kind="free"))
     loop = ClosedLoop.of(contact_parameters(setup, z_impedance(kin, 1000.0, 1000.0), IlcParams(), 1))
     loop.run(2 * SETTLE)
     inertia = load_geometry().inertia
@@ -114,14 +114,14 @@ class TouchResult:
         return [asdict(r) for r in self.records]
 
 
-def touch_setup(task: TouchTask) -> ContactSetup:
+def touch_config(task: TouchTask) -> ContactConfig:
     """The contact setup of the task: the touch trial, its obstacle and its approach."""
-    return ContactSetup(environment=task.environment, approach=ApproachParams(approach=task.approach))
+    return ContactConfig(environment=task.environment, approach=ApproachParams(approach=task.approach))
 
 
 def run_touch(task: TouchTask, progress=None, kinematics: HexaKinematics | None = None) -> TouchResult:
     """The task's learning, in-process; ``progress(k)`` after each iteration."""
-    run = run_ilc(task.initial, IlcParams(law=task.law), task.iterations, touch_setup(task),
+    run = run_ilc(task.initial, IlcParams(law=task.law), task.iterations, touch_config(task),
                   keep=range(1, task.iterations + 1), kinematics=kinematics, progress=progress,
                   force_desired=task.force_desired)
     records = [touch_record(log.iteration, float(log.damping[2]), float(log.stiffness[2]), run.traces[log.iteration])

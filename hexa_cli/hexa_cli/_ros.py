@@ -25,11 +25,17 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 
 __all__ = ["RosSession", "ros_session", "absolute_name", "topic_types", "wait_for_topic_type", "import_message",
-           "offered_qos", "compatible_qos", "stop_on_signals", "cli_errors", "DISCOVERY_TIMEOUT"]
+           "import_interface", "offered_qos", "compatible_qos", "stop_on_signals", "cli_errors", "call",
+           "node_names", "wait_for_node", "service_types", "wait_for_service_type", "discovery_timeout_option",
+           "print_listing", "DISCOVERY_TIMEOUT", "CALL_TIMEOUT"]
 
 #: Default time [s] to wait for a topic, node or service to show up in the graph.
 DISCOVERY_TIMEOUT = 5.0
 _SPIN_PERIOD = 0.05  # [s] longest a spin loop sleeps before re-checking its condition
+# A request can go unanswered when the remote service has not yet matched our response reader (Fast DDS then
+# warns "client will not receive response"), so an unanswered request is sent again every _RESEND_PERIOD.
+CALL_TIMEOUT = 5.0   # [s]
+_RESEND_PERIOD = 0.5  # [s]
 _node_ids = itertools.count()
 
 
@@ -152,6 +158,18 @@ def ros_session(prefix: str = "hexa_cli", *, parameter_services: bool = False) -
         rclpy.try_shutdown(context=context)
 
 
+def discovery_timeout_option(parser, what: str) -> None:
+    """Add ``--timeout S``: the longest wait for ``what`` (a node, a topic, a service) to be discovered [s]."""
+    parser.add_argument("--timeout", type=float, default=DISCOVERY_TIMEOUT,
+                        help=f"longest wait for the {what} to be discovered [s] (default {DISCOVERY_TIMEOUT:g})")
+
+
+def print_listing(items: dict[str, list[str]], show_types: bool) -> None:
+    """Names sorted, one a line, ``name [type, ...]`` with ``show_types`` (as ``ros2 topic/service list -t``)."""
+    for name, types in sorted(items.items()):
+        print(f"{name} [{', '.join(types)}]" if show_types else name)
+
+
 def absolute_name(name: str) -> str:
     """``name`` with a leading slash: topic and node names given relative are resolved in the root namespace."""
     name = name.strip()
@@ -183,28 +201,99 @@ def wait_for_topic_type(session: RosSession, topic: str, timeout: float = DISCOV
     return types[topic][0]
 
 
-def import_message(type_name: str) -> type:
-    """The Python message class of a type string ``pkg/msg/Name`` (``pkg/Name`` is accepted too).
+def import_interface(type_name: str, kinds: tuple[str, ...] = ("msg", "srv")) -> type:
+    """The Python class of an interface ``pkg/msg/Name`` or ``pkg/srv/Name`` (of ``kinds``; ``pkg/Name`` means
+    the first kind).
 
     Raises
     ------
     ValueError
-        If the string is malformed or the package or message is not installed.
+        If the string is malformed or the package or interface is not installed.
     """
     parts = type_name.strip().split("/")
     if len(parts) == 2:
-        parts = [parts[0], "msg", parts[1]]
-    if len(parts) != 3 or parts[1] != "msg" or not all(parts):
-        raise ValueError(f"bad message type {type_name!r}: expected 'package/msg/Name', e.g. std_msgs/msg/Float64")
-    package, _, name = parts
+        parts = [parts[0], kinds[0], parts[1]]
+    example = {"msg": "std_msgs/msg/Float64", "srv": "std_srvs/srv/Trigger"}
+    if len(parts) != 3 or parts[1] not in kinds or not all(parts):
+        raise ValueError(f"bad type {type_name!r}: expected " + " or ".join(f"'package/{k}/Name'" for k in kinds)
+                         + ", e.g. " + " or ".join(example[k] for k in kinds))
+    package, kind, name = parts
+    word = {"msg": "message", "srv": "service"}[kind]
     try:
-        module = importlib.import_module(f"{package}.msg")
+        module = importlib.import_module(f"{package}.{kind}")
     except ImportError:
-        raise ValueError(f"unknown message type {type_name!r}: no installed message package {package!r}") from None
+        raise ValueError(f"unknown {word} type {type_name!r}: no installed {word} package {package!r}") from None
     cls = getattr(module, name, None)
     if not isinstance(cls, type):
-        raise ValueError(f"unknown message type {type_name!r}: package {package!r} has no message {name!r}")
+        raise ValueError(f"unknown {word} type {type_name!r}: package {package!r} has no {word} {name!r}")
     return cls
+
+
+def import_message(type_name: str) -> type:
+    """The Python message class of a type string ``pkg/msg/Name`` (``pkg/Name`` is accepted too)."""
+    return import_interface(type_name, ("msg",))
+
+
+def call(session: RosSession, send: Callable[[], Any], what: str, timeout: float = CALL_TIMEOUT) -> Any:
+    """The first response to ``send()`` (a client's call_async), sent again while unanswered (a repeated request
+    must be harmless: a get, a set to the same value, a Trigger the node answers as already done).
+
+    Raises
+    ------
+    TimeoutError
+        If no request is answered within ``timeout`` [s].
+    """
+    futures: list = []
+    end = time.monotonic() + timeout
+    while (left := end - time.monotonic()) > 0:
+        futures.append(send())
+        if session.spin_until(lambda: any(f.done() for f in futures), min(_RESEND_PERIOD, left)):
+            return next(f for f in futures if f.done()).result()
+    raise TimeoutError(f"no answer from {what} within {timeout:g} s")
+
+
+def node_names(session: RosSession) -> list[str]:
+    """The fully qualified names of the graph's nodes, but the session's own, sorted."""
+    own = session.node.get_fully_qualified_name()
+    names = {ns.rstrip("/") + "/" + name for name, ns in session.node.get_node_names_and_namespaces()}
+    return sorted(names - {own})
+
+
+def wait_for_node(session: RosSession, name: str, timeout: float = DISCOVERY_TIMEOUT) -> tuple[str, str]:
+    """(name, namespace) of the node ``name`` (``/ns/node`` or ``node``), waiting up to ``timeout`` [s].
+
+    Raises
+    ------
+    LookupError
+        If it does not appear; the message lists the known nodes.
+    """
+    name = absolute_name(name)
+    if not session.spin_until(lambda: name in node_names(session), timeout):
+        raise LookupError(f"node {name} not found within {timeout:g} s (known nodes: "
+                          f"{', '.join(node_names(session)) or 'none'})")
+    namespace, _, base = name.rpartition("/")
+    return base, namespace or "/"
+
+
+def service_types(node: Node) -> dict[str, list[str]]:
+    """The graph's services: name -> list of type strings (``pkg/srv/Name``)."""
+    return dict(node.get_service_names_and_types())
+
+
+def wait_for_service_type(session: RosSession, service: str, timeout: float = DISCOVERY_TIMEOUT) -> str:
+    """The type of ``service``, waiting up to ``timeout`` [s] for a server to be discovered.
+
+    Raises
+    ------
+    LookupError
+        If none appears; the message says how to list them.
+    """
+    service = absolute_name(service)
+    session.spin_until(lambda: service in service_types(session.node), timeout)
+    types = service_types(session.node)
+    if service not in types:
+        raise LookupError(f"unknown service {service}: no server within {timeout:g} s (see hexa service list)")
+    return types[service][0]
 
 
 def offered_qos(node: Node, topic: str) -> list[QoSProfile]:

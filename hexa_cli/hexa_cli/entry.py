@@ -1,4 +1,4 @@
-"""Run one node the way ``ros2 run PKG EXE ARGS`` does: ``python -m hexa_msgs_py.cli.entry PKG EXE ARGS``."""
+"""Run one node the way ``ros2 run PKG EXE ARGS`` does: ``python -m hexa_cli.entry PKG EXE ARGS``."""
 from __future__ import annotations
 
 import sys
@@ -7,7 +7,7 @@ from hexa_msgs_py import stop
 
 stop.install()  # first: a SIGINT during the node's imports must not kill it with KeyboardInterrupt
 
-from hexa_msgs_py.graph import GraphError, resolve_entry_point  # noqa: E402
+from hexa_cli.graph import GraphError, resolve_entry_point  # noqa: E402
 
 
 def run_executable(package: str, executable: str, args: list[str]) -> int:
@@ -23,6 +23,6 @@ def run_executable(package: str, executable: str, args: list[str]) -> int:
 
 if __name__ == "__main__":
     if len(sys.argv) < 3:
-        print("usage: python -m hexa_msgs_py.cli.entry PACKAGE EXECUTABLE [ARGS ...]", file=sys.stderr)
+        print("usage: python -m hexa_cli.entry PACKAGE EXECUTABLE [ARGS ...]", file=sys.stderr)
         sys.exit(2)
     sys.exit(run_executable(sys.argv[1], sys.argv[2], sys.argv[3:]))

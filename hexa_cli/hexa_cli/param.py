@@ -1,4 +1,5 @@
-"""``hexa param list|get|set|dump NODE``: another node's parameters through the standard rcl_interfaces services.
+"""``hexa param list|get|set|dump|describe|load NODE``: another node's parameters through the standard
+rcl_interfaces services.
 
 The same services serve ``ros2 param``, so both tools see and change the same values; a node refuses a set
 with a reason (a range descriptor, a validation callback) and that reason is printed.
@@ -7,25 +8,29 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import yaml
 from rcl_interfaces.msg import Parameter as ParameterMsg
-from rcl_interfaces.msg import ParameterType, ParameterValue
-from rclpy.parameter import get_parameter_value, parameter_value_to_python
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType, ParameterValue
+from rclpy.parameter import Parameter, get_parameter_value, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.task import Future
 
-from ._ros import DISCOVERY_TIMEOUT, RosSession, absolute_name, cli_errors, ros_session
+from ._ros import DISCOVERY_TIMEOUT, RosSession, absolute_name, call, cli_errors, discovery_timeout_option, ros_session
 
-__all__ = ["ParamClient", "parse_parameter_value", "describe_value", "params_file_dict", "register"]
+__all__ = ["ParamClient", "parse_parameter_value", "describe_value", "describe_descriptor", "params_file_dict",
+           "params_file_values", "register"]
 
-# A request can go unanswered when the remote service has not yet matched our response reader (Fast DDS then
-# warns "client will not receive response"), so an unanswered request is sent again every _RESEND_PERIOD.
-_CALL_TIMEOUT = 5.0   # [s]
-_RESEND_PERIOD = 0.5  # [s]
+_DESCRIBED_TYPES = {ParameterType.PARAMETER_BOOL: "boolean", ParameterType.PARAMETER_INTEGER: "integer",
+                    ParameterType.PARAMETER_DOUBLE: "double", ParameterType.PARAMETER_STRING: "string",
+                    ParameterType.PARAMETER_BYTE_ARRAY: "byte array",
+                    ParameterType.PARAMETER_BOOL_ARRAY: "boolean array",
+                    ParameterType.PARAMETER_INTEGER_ARRAY: "integer array",
+                    ParameterType.PARAMETER_DOUBLE_ARRAY: "double array",
+                    ParameterType.PARAMETER_STRING_ARRAY: "string array"}
 _TYPE_NAMES = {ParameterType.PARAMETER_BOOL: "Boolean", ParameterType.PARAMETER_INTEGER: "Integer",
                ParameterType.PARAMETER_DOUBLE: "Double", ParameterType.PARAMETER_STRING: "String",
                ParameterType.PARAMETER_BYTE_ARRAY: "Byte", ParameterType.PARAMETER_BOOL_ARRAY: "Boolean",
@@ -105,20 +110,8 @@ class ParamClient:
                               f"(known nodes: {', '.join(nodes) or 'none'})")
 
     def _call(self, request: Callable[[], Future], service: str) -> Any:
-        """The first response to ``request()``, sent again while unanswered (setting a value twice is harmless).
-
-        Raises
-        ------
-        TimeoutError
-            If no request is answered within ``_CALL_TIMEOUT``.
-        """
-        futures: list[Future] = []
-        end = time.monotonic() + _CALL_TIMEOUT
-        while (left := end - time.monotonic()) > 0:
-            futures.append(request())
-            if self.session.spin_until(lambda: any(f.done() for f in futures), min(_RESEND_PERIOD, left)):
-                return next(f for f in futures if f.done()).result()
-        raise TimeoutError(f"no answer from {self.node_name}/{service} within {_CALL_TIMEOUT:g} s")
+        """The first response to ``request()``, sent again while unanswered (:func:`~._ros.call`)."""
+        return call(self.session, request, f"{self.node_name}/{service}")
 
     def names(self) -> list[str]:
         """The names of all the node's parameters, sorted."""
@@ -141,6 +134,12 @@ class ParamClient:
             raise LookupError(f"{self.node_name} has no parameter {', '.join(unknown)} (see hexa param list "
                               f"{self.node_name})")
         return values
+
+    def describe(self, names: list[str]) -> list[ParameterDescriptor]:
+        """The descriptors of ``names``, in order (LookupError for a name the node has not declared)."""
+        self.get(names)
+        result = self._call(lambda: self._client.describe_parameters(names), "describe_parameters")
+        return list(result.descriptors)
 
     def set(self, name: str, value: ParameterValue) -> tuple[bool, str]:
         """Ask the node to set one parameter; return (successful, reason the node gave)."""
@@ -182,6 +181,72 @@ def _set(args: argparse.Namespace) -> int:
     return 0
 
 
+def describe_descriptor(desc: ParameterDescriptor) -> str:
+    """A descriptor as ``ros2 param describe`` prints it."""
+    lines = [f"Parameter name: {desc.name}", f"  Type: {_DESCRIBED_TYPES.get(desc.type, 'not set')}"]
+    if desc.description:
+        lines.append(f"  Description: {desc.description}")
+    constraints = ["    Read only"] if desc.read_only else []
+    for bounds in (*desc.floating_point_range, *desc.integer_range):
+        constraints += [f"    Min value: {bounds.from_value}", f"    Max value: {bounds.to_value}",
+                        f"    Step: {bounds.step}"]
+    if desc.additional_constraints:
+        constraints.append(f"    Additional constraints: {desc.additional_constraints}")
+    return "\n".join(lines + (["  Constraints:"] + constraints if constraints else []))
+
+
+def params_file_values(path: Path, node_name: str) -> dict[str, Any]:
+    """``{name: value}`` that a ``--params-file`` YAML gives ``node_name`` (its own section, ``/**`` and the
+    node's name without the slash, as ``ros2 param load`` reads them; nested groups become dotted names).
+
+    Raises
+    ------
+    ValueError
+        If the file is not such a YAML file or has nothing for the node.
+    """
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"cannot read the parameters file {path}: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ValueError(f"{path}: a parameters file maps node names to {{ros__parameters: ...}}")
+
+    def flat(tree: dict, prefix: str = "") -> dict[str, Any]:
+        out = {}
+        for key, value in tree.items():
+            out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
+        return out
+
+    values: dict[str, Any] = {}
+    for key in ("/**", node_name.lstrip("/"), node_name):
+        section = doc.get(key)
+        if isinstance(section, dict) and isinstance(section.get("ros__parameters"), dict):
+            values |= flat(section["ros__parameters"])
+    if not values:
+        raise ValueError(f"{path} has no ros__parameters for {node_name} (sections: {', '.join(map(str, doc))})")
+    return values
+
+
+@cli_errors("param describe")
+def _describe(args: argparse.Namespace) -> int:
+    with ros_session() as session:
+        descriptors = ParamClient(session, args.node, args.timeout).describe(args.names)
+    print("\n".join(describe_descriptor(d) for d in descriptors))
+    return 0
+
+
+@cli_errors("param load")
+def _load(args: argparse.Namespace) -> int:
+    failed = 0
+    with ros_session() as session:
+        client = ParamClient(session, args.node, args.timeout)
+        for name, value in params_file_values(args.file, client.node_name).items():
+            ok, reason = client.set(name, Parameter(name, value=value).to_parameter_msg().value)
+            print(f"Set parameter {name} successful" if ok else f"Set parameter {name} failed: {reason}")
+            failed += not ok
+    return 1 if failed else 0
+
+
 @cli_errors("param dump")
 def _dump(args: argparse.Namespace) -> int:
     with ros_session() as session:
@@ -192,7 +257,7 @@ def _dump(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``param`` and its sub-commands to the ``hexa`` parser."""
-    parser = subparsers.add_parser("param", help="list, get, set or dump a node's parameters")
+    parser = subparsers.add_parser("param", help="list, get, set, dump, describe or load a node's parameters")
     verbs = parser.add_subparsers(dest="verb", required=True, metavar="verb")
     for verb, handler, helptext in (("list", _list, "print the names of a node's parameters"),
                                     ("get", _get, "print a parameter's type and value"),
@@ -204,6 +269,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             p.add_argument("name", help="parameter name")
         if verb == "set":
             p.add_argument("value", help="value as YAML: 1.5, 3, true, text, [1.0, 2.0]")
-        p.add_argument("--timeout", type=float, default=DISCOVERY_TIMEOUT,
-                       help=f"longest wait for the node to be discovered [s] (default {DISCOVERY_TIMEOUT:g})")
+        discovery_timeout_option(p, "node")
         p.set_defaults(func=handler)
+    p = verbs.add_parser("describe", help="print parameters' types, descriptions and constraints")
+    p.add_argument("node", help="node name, e.g. /motor_1_pid")
+    p.add_argument("names", nargs="+", help="parameter names")
+    discovery_timeout_option(p, "node")
+    p.set_defaults(func=_describe)
+    p = verbs.add_parser("load", help="set a node's parameters from a --params-file YAML (as ros2 param load)")
+    p.add_argument("node", help="node name, e.g. /motor_1_pid")
+    p.add_argument("file", type=Path, help="parameters file: {node: {ros__parameters: {...}}}, /** for any node")
+    discovery_timeout_option(p, "node")
+    p.set_defaults(func=_load)

@@ -1,4 +1,4 @@
-"""``hexa topic list|echo|hz|pub``: what ``ros2 topic`` does, on a private node.
+"""``hexa topic list|echo|hz|pub|type|info``: what ``ros2 topic`` does, on a private node.
 
 Messages print as YAML documents separated by ``---``; ``pub`` takes its values as YAML (``"{data: 1.5}"``)
 and checks each field against the message definition.
@@ -29,7 +29,8 @@ from rosidl_parser.definition import (
     NamespacedType,
 )
 
-from ..qos import COMMAND_QOS
+from hexa_msgs_py.qos import COMMAND_QOS
+
 from ._ros import (
     DISCOVERY_TIMEOUT,
     absolute_name,
@@ -37,6 +38,7 @@ from ._ros import (
     compatible_qos,
     import_message,
     offered_qos,
+    print_listing,
     ros_session,
     stop_on_signals,
     topic_types,
@@ -207,8 +209,7 @@ def rate_statistics(stamps_ns: Sequence[int]) -> RateStats | None:
 def _list(args: argparse.Namespace) -> int:
     with ros_session() as session:
         session.spin_for(args.spin_time)
-        for name, types in sorted(topic_types(session.node).items()):
-            print(f"{name} [{', '.join(types)}]" if args.show_types else name)
+        print_listing(topic_types(session.node), args.show_types)
     return 0
 
 
@@ -230,6 +231,35 @@ def _echo(args: argparse.Namespace) -> int:
         session.spin_until(enough, None if deadline is None else max(0.0, deadline - time.monotonic()))
     if args.count is not None and len(received) < args.count and not stop.is_set():
         raise TimeoutError(f"received {len(received)} of {args.count} messages on {topic} within {args.timeout:g} s")
+    return 0
+
+
+@cli_errors("topic type")
+def _type(args: argparse.Namespace) -> int:
+    with ros_session() as session:
+        wait_for_topic_type(session, args.topic, args.timeout)
+        print("\n".join(topic_types(session.node)[absolute_name(args.topic)]))
+    return 0
+
+
+@cli_errors("topic info")
+def _info(args: argparse.Namespace) -> int:
+    topic = absolute_name(args.topic)
+    with ros_session() as session:
+        wait_for_topic_type(session, topic, args.timeout)
+        session.spin_for(0.2)   # the other endpoints of a topic just discovered
+        node = session.node
+        print(f"Type: {', '.join(topic_types(node)[topic])}")
+        for kind, infos in (("Publisher", node.get_publishers_info_by_topic(topic)),
+                            ("Subscription", node.get_subscriptions_info_by_topic(topic))):
+            infos = [i for i in infos if f"{i.node_namespace.rstrip('/')}/{i.node_name}"
+                     != node.get_fully_qualified_name()]
+            print(f"{kind} count: {len(infos)}")
+            for i in infos if args.verbose else ():
+                qos = i.qos_profile
+                print(f"  Node name: {i.node_name}\n  Node namespace: {i.node_namespace}\n  Topic type: {i.topic_type}"
+                      f"\n  Endpoint type: {i.endpoint_type.name}\n  QoS profile: {qos.reliability.name}, "
+                      f"{qos.durability.name}, {qos.history.name} {qos.depth}")
     return 0
 
 
@@ -310,10 +340,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = verbs.add_parser("echo", help="print the messages of a topic as YAML")
     p.add_argument("topic")
     p.add_argument("--count", type=_positive(int), help="exit after N messages (default: run until interrupted)")
+    p.add_argument("--once", dest="count", action="store_const", const=1, help="exit after one message")
     p.add_argument("--timeout", type=_positive(float), default=None,
                    help="give up after S seconds; with --count, fewer messages is an error (default: no limit, "
                         f"but the topic must be discovered within {DISCOVERY_TIMEOUT:g} s)")
     p.set_defaults(func=_echo)
+
+    p = verbs.add_parser("type", help="print a topic's type")
+    p.add_argument("topic")
+    p.add_argument("--timeout", type=_positive(float), default=DISCOVERY_TIMEOUT,
+                   help=f"longest wait for the topic to be discovered [s] (default {DISCOVERY_TIMEOUT:g})")
+    p.set_defaults(func=_type)
+
+    p = verbs.add_parser("info", help="print a topic's type and its publisher and subscription counts")
+    p.add_argument("topic")
+    p.add_argument("-v", "--verbose", action="store_true", help="each endpoint's node and QoS too")
+    p.add_argument("--timeout", type=_positive(float), default=DISCOVERY_TIMEOUT,
+                   help=f"longest wait for the topic to be discovered [s] (default {DISCOVERY_TIMEOUT:g})")
+    p.set_defaults(func=_info)
 
     p = verbs.add_parser("hz", help="print the average rate and the period statistics of a topic")
     p.add_argument("topic")

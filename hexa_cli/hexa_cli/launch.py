@@ -1,4 +1,5 @@
-"""``hexa launch GRAPH [--composed] [--duration S] [name:=value ...]``: start a node graph, as ros2 launch does.
+"""``hexa launch GRAPH|PKG FILE.launch.py [--composed] [--duration S] [name:=value ...]``: start a node graph, as
+ros2 launch does (options anywhere among the arguments).
 
 Each node runs as its own process with standard --ros-args (or, with --composed, all in one process on one
 executor). Output is prefixed per node. Ctrl-C, SIGTERM or the duration end every process: SIGINT, then
@@ -17,7 +18,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from hexa_msgs_py.graph import Graph, GraphError, NodeEntry, dump_graph, load_graph
+from hexa_cli.graph import Graph, GraphError, NodeEntry, dump_graph, find_graph, load_graph
 
 __all__ = ["Launcher", "parse_overrides", "register"]
 
@@ -56,9 +57,9 @@ class Launcher:
         if composed:  # the container gets the graph as it is here (arguments substituted, parameters overridden)
             self._tmp = tempfile.TemporaryDirectory(prefix="hexa_graph_")
             path = dump_graph(graph, Path(self._tmp.name) / graph.path.name)
-            self._procs = [_Proc("container", [py, "-m", "hexa_msgs_py.cli.container", str(path)], None)]
+            self._procs = [_Proc("container", [py, "-m", "hexa_cli.container", str(path)], None)]
         else:
-            self._procs = [_Proc(e.name, [py, "-m", "hexa_msgs_py.cli.entry", e.package, e.executable,
+            self._procs = [_Proc(e.name, [py, "-m", "hexa_cli.entry", e.package, e.executable,
                                           *e.ros_args(graph.params_file)], e) for e in graph.nodes]
         self.exits: list[tuple[str, int]] = []
 
@@ -121,9 +122,28 @@ class Launcher:
         self.stop()
 
 
+def launch_file_graph(package: str, launch_file: str) -> str:
+    """The graph a package's ``NAME.launch.py`` starts: each project launch file reads the graph file of its
+    name (``hexa_sim sim.launch.py`` -> ``sim``), so ``hexa launch PKG FILE.launch.py`` runs that graph. Other
+    launch files cannot run here (no ros2 launch): GraphError says so.
+    """
+    name = launch_file.removesuffix(".launch.py")
+    try:
+        path = find_graph(name)
+    except GraphError:
+        path = None
+    if path is None or path.parent.parent.name != package:
+        raise GraphError(f"{package} {launch_file}: hexa launch runs graph files; {package} has no graph "
+                         f"{name!r} for this launch file (run it with ros2 launch on a full ROS install)")
+    return name
+
+
 def _launch(args) -> int:
     try:
-        graph = load_graph(args.graph, parse_overrides(args.arguments))
+        arguments = list(args.arguments)
+        if arguments and arguments[0].endswith(".launch.py"):   # ros2's form: hexa launch PKG FILE.launch.py
+            args.graph = launch_file_graph(args.graph, arguments.pop(0))
+        graph = load_graph(args.graph, parse_overrides(arguments))
     except GraphError as err:
         print(f"hexa launch: {err}", file=sys.stderr)
         return 2
@@ -140,7 +160,8 @@ def _launch(args) -> int:
 
 def register(sub) -> None:
     parser = sub.add_parser("launch", help="start a node graph (like `ros2 launch`)")
-    parser.add_argument("graph", help="graph name (e.g. sim) or path to a graph YAML")
+    parser.add_argument("graph", help="graph name (e.g. sim) or path to a graph YAML, or a package followed by its "
+                                      "NAME.launch.py")
     parser.add_argument("arguments", nargs="*", help="graph arguments, name:=value")
     parser.add_argument("--composed", action="store_true", help="all nodes in one process on one executor")
     parser.add_argument("--duration", type=float, default=None, help="stop after this many seconds")

@@ -1,6 +1,6 @@
 """All nodes of a graph in one process on one executor (``hexa launch G --composed``).
 
-``python -m hexa_msgs_py.cli.container GRAPH [name:=value ...]``: each node class (its module's COMPOSABLE)
+``python -m hexa_cli.container GRAPH [name:=value ...]``: each node class (its module's COMPOSABLE)
 is built with the same --ros-args a separate process would get, then all spin on one EventsExecutor.
 """
 from __future__ import annotations
@@ -11,8 +11,8 @@ import sys
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 
+from hexa_cli.graph import load_graph, resolve_entry_point
 from hexa_msgs_py import stop
-from hexa_msgs_py.graph import load_graph, resolve_entry_point
 from hexa_msgs_py.node import spin_until_signal
 
 from .launch import parse_overrides

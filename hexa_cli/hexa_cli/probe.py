@@ -9,10 +9,11 @@ import time
 from collections import defaultdict
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-__all__ = ["Probe", "call_trigger", "set_parameter"]
+from hexa_msgs_py.node import make_executor
+
+__all__ = ["Probe", "call_trigger", "get_parameter", "set_parameter"]
 
 
 class Probe:
@@ -35,7 +36,8 @@ class Probe:
             qos = QoSProfile(history=STATE_QOS.history, depth=depth, reliability=STATE_QOS.reliability,
                              durability=STATE_QOS.durability)
             self.node.create_subscription(kind, name, lambda m, n=name: self._store(n, m), qos)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        # the nodes' executor: on four 200 Hz topics it takes this process 15 % of a core, SingleThreaded 33 %
+        self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
         self._running = True
         self._thread = threading.Thread(target=self._spin, daemon=True)
@@ -112,3 +114,26 @@ def set_parameter(probe: Probe, node_name: str, name: str, value, timeout: float
     if not future.done():
         raise TimeoutError(f"setting {name} on {node_name} timed out")
     return future.result().results[0]
+
+
+def get_parameter(probe: Probe, node_name: str, name: str, timeout: float = 10.0):
+    """The value of ``name`` on ``node_name`` (a Python bool, int, float, str or list), through its parameter
+    services. TimeoutError when they do not answer within ``timeout`` [s]; LookupError when it is not declared.
+    """
+    from rcl_interfaces.msg import ParameterType
+    from rclpy.parameter import parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+
+    client = AsyncParameterClient(probe.node, node_name)
+    if not client.wait_for_services(timeout_sec=timeout):
+        raise TimeoutError(f"no parameter services of {node_name}")
+    future = client.get_parameters([name])
+    deadline = time.monotonic() + timeout
+    while not future.done() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    if not future.done():
+        raise TimeoutError(f"getting {name} from {node_name} timed out")
+    value = future.result().values[0]
+    if value.type == ParameterType.PARAMETER_NOT_SET:
+        raise LookupError(f"{node_name} has no parameter {name}")
+    return parameter_value_to_python(value)

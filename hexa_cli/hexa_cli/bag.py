@@ -36,8 +36,9 @@ from rosbags.typesys import Stores, get_typestore
 from rosbags.typesys.store import Typestore
 from rosgraph_msgs.msg import Clock
 
-from ..names import CLOCK
-from ..qos import CLOCK_QOS
+from hexa_msgs_py.names import CLOCK
+from hexa_msgs_py.qos import CLOCK_QOS
+
 from ._ros import (
     RosSession,
     absolute_name,
@@ -476,7 +477,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("topics", nargs="*", help="topics to record")
     p.add_argument("-a", "--all", action="store_true", help="record all topics, also those appearing later")
     p.add_argument("-o", "--output", help="bag directory to create (default rosbag2_<date>-<time>)")
-    p.add_argument("-s", "--storage", choices=sorted(STORAGES), default="sqlite3", help="storage (default sqlite3)")
+    p.add_argument("-s", "--storage", choices=sorted(STORAGES), default="mcap",
+                   help="storage (default mcap, as ROS 2 Jazzy's rosbag2)")
     p.add_argument("--duration", type=float, help="stop after S seconds (default: on Ctrl-C / SIGTERM)")
     p.set_defaults(func=_record)
 

@@ -26,8 +26,8 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["NodeEntry", "Graph", "GraphError", "load_graph", "find_graph", "resolve_entry_point", "override",
-           "dump_graph", "node_parameters", "PACKAGES"]
+__all__ = ["NodeEntry", "Graph", "GraphError", "load_graph", "graph_arguments", "find_graph", "resolve_entry_point",
+           "override", "dump_graph", "node_parameters", "PACKAGES"]
 
 PACKAGES = ("hexa_sim", "hexa_kinematics", "hexa_control", "hexa_hw_bridge", "hexa_msgs_py", "hexa_description",
             "hexa_panel")
@@ -119,13 +119,23 @@ def _substitute(value, args: dict[str, str]):
     return value
 
 
+def _read(path: Path) -> dict:
+    try:
+        return yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise GraphError(f"{path}: not valid YAML: {exc}") from exc
+
+
+def graph_arguments(name: str) -> dict[str, str]:
+    """The arguments graph ``name`` declares, with their defaults as text (what its launch file declares)."""
+    args = _read(find_graph(name)).get("arguments") or {}
+    return {key: str(value).lower() if isinstance(value, bool) else str(value) for key, value in args.items()}
+
+
 def load_graph(name: str, overrides: dict[str, str] | None = None) -> Graph:
     """Read a graph, with ``overrides`` for its arguments (an unknown argument is an error)."""
     path = find_graph(name)
-    try:
-        doc = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise GraphError(f"{path}: not valid YAML: {exc}") from exc
+    doc = _read(path)
     args = dict(doc.get("arguments") or {})
     unknown = sorted(set(overrides or {}) - set(args))
     if unknown:

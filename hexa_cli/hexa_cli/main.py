@@ -1,4 +1,6 @@
-"""``hexa <command> ...``: launch graphs, run nodes, and inspect topics, parameters and bags.
+"""``hexa <command> ...``: launch graphs, run nodes, inspect the graph and bags, as ros2's commands of these names.
+
+Nodes, topics, services, parameters, lifecycle states, interfaces and rosbag2 bags.
 
 Each sub-command lives in its own module with a ``register(subparsers)`` function that adds its parser and
 sets ``func(args) -> int`` as the default. Other packages add commands through the ``hexa.commands`` entry-point
@@ -11,14 +13,14 @@ import importlib
 import sys
 from importlib.metadata import entry_points
 
-COMMANDS = ("launch", "run", "topic", "param", "bag")
+COMMANDS = ("launch", "run", "node", "topic", "service", "param", "lifecycle", "interface", "bag")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hexa", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, metavar="command")
     for name in COMMANDS:
-        importlib.import_module(f"hexa_msgs_py.cli.{name}").register(sub)
+        importlib.import_module(f"hexa_cli.{name}").register(sub)
     for entry in sorted(entry_points(group="hexa.commands"), key=lambda e: e.name):
         try:
             module = entry.load()
@@ -30,7 +32,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    # options may come after the positional name:=value arguments (``hexa launch hw --composed port:=/dev/x``),
+    # as ros2 takes them: argparse leaves those arguments over once an option has ended the positionals
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        if not (hasattr(args, "arguments") and all(":=" in e for e in extra)):
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")
+        args.arguments = list(args.arguments) + extra
     return int(args.func(args) or 0)
 
 

@@ -1,0 +1,1 @@
+"""The ``hexa`` command: a thin stand-in for the ``ros2`` CLI, launch and rosbag2 (docs/cli.md)."""

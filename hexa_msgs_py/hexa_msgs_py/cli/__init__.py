@@ -1,1 +1,0 @@
-"""The ``hexa`` command: a thin stand-in for the ``ros2`` CLI, launch and rosbag2 (see README)."""
