@@ -29,7 +29,6 @@ from hexa_msgs_py.node import ERROR
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
-RATE = 200.0
 # topic -> message type: what the sim graph's nodes subscribe to (the motor commands are the ownership test's)
 SUBSCRIBED = {names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState, names.POSE_REFERENCE: PoseStamped,
               names.POSE_DESIRED: PoseStamped, names.PLATE_POSE: PoseStamped, names.FT_WRENCH: WrenchStamped}
@@ -170,6 +169,8 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
         t_quiet = time.monotonic()
         time.sleep(seconds)
         quiet = plate_poses([(t, m) for t, m in watch.take(pose_topic) if t >= t_quiet])
+        out["quiet_rate"] = {t: sum(1 for r, _ in observer.take(t) if r >= t_quiet) / seconds
+                             for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s] as received here
         out["quiet_drift"] = np.abs(quiet - rest).max(axis=0)
         out["sent"] = sent = dict.fromkeys(SUBSCRIBED, 0)
         t_start = time.monotonic()
@@ -191,7 +192,7 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
         out["kp_after"] = get_kp(observer)
         observer.clear()
         time.sleep(2.0)
-        out["recent"] = {t: len(observer.take(t)) for t in (names.JOINT_STATES, names.PLATE_POSE)}
+        out["recent"] = {t: len(observer.take(t)) / 2.0 for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s]
         out["alive"] = {label: p.poll() for label, p in launcher.processes.items()}
         diagnostics = [s for _, d in observer.take(names.DIAGNOSTICS) for s in d.status]
         out["counts"] = {s.name: {v.key: v.value for v in s.values} for s in diagnostics}
@@ -208,7 +209,13 @@ def assert_nothing_taken(out: dict) -> None:
     references unchanged, no hostile parameter taken and a valid gain taken.
     """
     assert all(code is None for code in out["alive"].values()), out["alive"]
-    assert all(n >= 0.9 * 2.0 * RATE for n in out["recent"].values()), out["recent"]
+    # at the rate the same observer received before the fuzzing, on this host. (It was judged against 0.9 of the
+    # 200 Hz: two runs on a loaded host received 147/132 Hz and 158/150 Hz of /joint_states and /plate/pose
+    # after the fuzzing, with nothing to say whether the graph or the receiving probe was short; the rate before,
+    # measured the same way in the same run, tells the fuzzing's effect apart from the host's)
+    print("received [1/s] before the fuzzing", out["quiet_rate"], "after", out["recent"])
+    rates = out["recent"], out["quiet_rate"]
+    assert all(out["recent"][t] >= 0.9 * out["quiet_rate"][t] for t in out["recent"]), rates
     # every node dropped, and counted by input in its diagnostics, what came on each of its fuzzed inputs
     inputs = {"/hexa_supervisor": ("pose", "F/T reading"), "/hexa_kinematics": ("joint state", "pose reference")}
     inputs |= {f"/motor_{i}_pid": ("joint state", "joint reference") for i in range(1, 7)}

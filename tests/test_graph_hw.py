@@ -117,7 +117,10 @@ def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, emulators)
     the ratio, not the link. Composed, one stall still weighs: the 12 s RMS measured 0.41-1.0 mm on the emulator
     and 0.40-0.91 mm on the motor model (the plant pauses through a stall of its process, the emulator runs on
     like a board). So the 2x is judged on the median of the four 3 s quarters' RMS, which one stall cannot move;
-    the whole window's RMS is printed beside it.
+    the whole window's RMS is printed beside it. The emulator runs at SCHED_FIFO, below the graph's priority, as the
+    board's MCU runs alone: at normal priority, a clean-clone run on a slow host measured 5.7 / 0.93 mm on the clean
+    link against 0.45 / 0.45 mm with bit errors just after it (its bridge's report was not kept; of the loop's
+    processes the emulator was the one that the FIFO graph preempts).
     """
     hw_params = yaml.safe_load(load_graph("hw").params_file.read_text())
     gains = {f"motor_{i}_pid": hw_params[f"motor_{i}_pid"]["ros__parameters"] for i in range(1, 7)}   # the same PIDs
@@ -129,10 +132,11 @@ def test_helix_on_the_emulator_within_twice_the_motor_model(tmp_path, emulators)
         rms = {}
         for case, args in (("clean", ()), ("bit errors", ("--bit-error-rate", "1e-4", "--seed", "7"))):
             probe.clear()
-            emulator = emulators(tmp_path / case.replace(" ", "_"), *args)
+            emulator = emulators(tmp_path / case.replace(" ", "_"), *args, realtime=True)
             graph = hw_graph(tmp_path / f"hw_{case[0]}", emulator.link, **trajectory)
             rms[case] = helix_rms(start(graph, composed=True), probe)
             values = bridge_values(probe)
+            print(f"{case}: bridge {values[-1:]}")
             # the link stayed up and the board enabled to the end (judged by the last report's message before: a
             # slow CI host's emulator had just been silent for a few latches, as in the F/T link test below)
             assert values and (values[-1]["reconnects"], values[-1]["reboots"], values[-1]["board_state"]) == (
@@ -247,6 +251,10 @@ def test_the_ft_sensor_through_the_link(tmp_path, emulators):
     launcher = start(hw_graph(tmp_path / "hw", emulator.link, hexa_trajectory={"start_delay": 30.0}))
     try:
         assert probe.wait_for(names.FT_WRENCH, 50, timeout=40), "\n".join(launcher.lines[-30:])
+        # the board clock's offset first learnt over 2 s of readings (the graph's start-up load passed): the steps
+        # down judged below are the estimator's in operation. Judged from the 50th reading on, a clean-clone run on
+        # a slow host had 7 steps down in 300 readings (idle runs 0-1)
+        assert probe.wait_for(names.FT_WRENCH, 250, timeout=30), len(probe.take(names.FT_WRENCH))
         probe.clear()
         # a fixed number of readings (3 s at 100 Hz), however long a loaded host takes to deliver them
         assert probe.wait_for(names.FT_WRENCH, 300, timeout=30), len(probe.take(names.FT_WRENCH))

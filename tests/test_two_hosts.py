@@ -114,28 +114,33 @@ def test_the_hw_graph_on_two_hosts_tracks_as_on_one_and_rides_out_a_cut_link(tmp
     one = quarters(*poses(actual), *poses(desired), t0)
     one_rms = rms(tracking_error(actual, desired, t0 + WINDOW[0], t0 + WINDOW[1]))
 
-    # two hosts: the operator's client says when the trajectory started; the link is cut CUT_AT into the motion
-    record = HELIX["start_delay"] + CUT_AT + CUT + 5.0   # [s] after the trajectory's start
+    # two hosts: the operator's client starts the helix once it sees the robot's x_c and its own x_d (the hosts
+    # found each other: a run that started before it would be judged on discovery), and says when; the link is cut
+    # CUT_AT into the motion
+    record = CUT_AT + CUT + 5.0   # [s] after the helix's start
+    operator_trajectory = {"hexa_trajectory": {**HELIX, "autostart": False}}
     with EmulatorProcess(tmp_path / "tty_two") as emulator:
         robot_nodes = tuple(n.name for n in load_graph("hw").nodes if n.name not in OPERATOR_NODES)
         robot = launch(ROBOT, hw_graph(tmp_path / "robot", emulator.link, drop=OPERATOR_NODES, **trajectory),
                        tmp_path / "robot.yaml")
-        operator = launch(OPERATOR, hw_graph(tmp_path / "operator", emulator.link, drop=robot_nodes, **trajectory),
-                          tmp_path / "operator.yaml")
-        clients = {ns: on_host(ns, sys.executable, RECORDER, str(tmp_path / f"{ns}.npz"), str(record + 40.0))
-                   for ns in HOSTS}
+        operator = launch(OPERATOR, hw_graph(tmp_path / "operator", emulator.link, drop=robot_nodes,
+                                             **operator_trajectory), tmp_path / "operator.yaml")
+        # the operator's client records `record` s from the helix's start; the robot's until it is stopped then
+        clients = {ROBOT: on_host(ROBOT, sys.executable, RECORDER, str(tmp_path / f"{ROBOT}.npz"), "600"),
+                   OPERATOR: on_host(OPERATOR, sys.executable, RECORDER, str(tmp_path / f"{OPERATOR}.npz"),
+                                     str(record), "/hexa_trajectory/run_helix")}
         try:
-            line = clients[OPERATOR].stdout.readline()   # blocks until the first x_d (or the recorder's end)
-            assert line.startswith("first_desired"), line + stop(robot)[-3000:] + stop(operator)[-3000:]
-            t0 = float(line.split()[1]) + HELIX["start_delay"]
+            line = clients[OPERATOR].stdout.readline()   # blocks until the run's answer (or the recorder's end)
+            assert line.startswith("run_started"), line + stop(robot)[-3000:] + stop(operator)[-3000:]
+            t0 = float(line.split()[1])
             time.sleep(max(0.0, t0 + CUT_AT - time.time()))
             ip("link", "set", HOSTS[ROBOT][1], "down", ns=ROBOT)
             cut = time.time()
             time.sleep(CUT)
             ip("link", "set", HOSTS[ROBOT][1], "up", ns=ROBOT)
             restored = time.time()
-            for client in clients.values():
-                client.wait(timeout=record + 60.0)
+            clients[OPERATOR].wait(timeout=record + 30.0)
+            stop(clients[ROBOT])
         finally:
             logs = {"robot": stop(robot), "operator": stop(operator)}
             for client in clients.values():

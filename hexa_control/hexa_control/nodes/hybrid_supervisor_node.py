@@ -106,7 +106,6 @@ class HybridSupervisorNode(Node):
                                  ("~/reset_collision", self._reset_collision)):
             self.create_service(Trigger, service, handler)
         self.create_service(Trigger, "~/zero_ft_sensor", self._zero_ft)
-        self._held_at = -np.inf        # when the held x_r was last republished [s]
         self._impedance_published = -np.inf
         if not self.lockstep:
             self.create_timer(HOLD_PERIOD, self._hold)
@@ -229,9 +228,10 @@ class HybridSupervisorNode(Node):
         held = self.runtime.held_reference()
         now = now_seconds(self)
         self.runtime.stale(now)   # a silent F/T sensor stops the steps of a force axis: hold
-        if self.runtime.holding and held is not None and now - self._held_at >= HOLD_PERIOD:
+        # every tick: the timer keeps the period (a check of the time since the last republish against the same
+        # period would skip each tick that fires a little early, down to half the rate)
+        if self.runtime.holding and held is not None:
             self._pub_ref.publish(pose_to_msg(held, self.get_clock().now().to_msg()))
-            self._held_at = now
 
     def _publish_impedance(self) -> None:
         st = self.core.state
