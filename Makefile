@@ -33,14 +33,15 @@ $(STAMP): requirements.txt $(foreach p,$(PKGS),$(p)/setup.py $(p)/package.xml) $
 $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 	npm ci --prefix $(WEB) --no-audit --no-fund
 
-# The graph tests measure timing; they run in a pytest process of their own, because the CLI tests leave
-# background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one process).
+# The graph tests measure timing; they run in a pytest process of their own, one test at a time, because the CLI
+# tests leave background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one
+# process). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own: tests/conftest.py).
 test: setup
-	$(PY) -m pytest -m "not graph" --durations=10
+	$(PY) -m pytest -m "not graph" -n 2 --durations=10
 	$(PY) -m pytest -m graph --durations=15
 
 test-fast: setup
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -m "not slow" -n 2
 
 demo: setup
 	$(PY) -m hexa_control.experiments.demo
