@@ -35,10 +35,14 @@ $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 
 # The graph tests measure timing; they run in a pytest process of their own, one test at a time, because the CLI
 # tests leave background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one
-# process). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own: tests/conftest.py).
+# process), and first: the CI VM is burstable, and after a stretch at full speed its hypervisor takes most of the
+# CPU (docs/testing.md). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own:
+# tests/conftest.py), a module to a worker (--dist loadscope: a module's fixtures are built once, and the 40-trial
+# ILC fixture is not run on both). Both passes run, and the target fails if either did.
 test: setup
-	$(PY) -m pytest -m "not graph" -n 2 --durations=10
-	$(PY) -m pytest -m graph --durations=15
+	$(PY) -m pytest -m graph --durations=15; graph=$$?; \
+	$(PY) -m pytest -m "not graph" -n 2 --dist loadscope --durations=10; rest=$$?; \
+	test $$graph -eq 0 -a $$rest -eq 0
 
 test-fast: setup
 	$(PY) -m pytest -m "not slow" -n 2

@@ -51,3 +51,41 @@ def hexa(capsys):
         out, err = capsys.readouterr()
         return code, out, err
     return run
+
+
+def cpu_times() -> tuple[float, float, float]:
+    """(steal, busy, all) of this machine's CPU time since boot [s, summed over the cores], from /proc/stat: the
+    time a hypervisor gave the VM's cores to another guest while they had work, the time they ran work (user, nice,
+    system, irq, softirq), and the total.
+    """
+    with open("/proc/stat") as f:
+        fields = [float(v) / os.sysconf("SC_CLK_TCK") for v in f.readline().split()[1:]]
+    return fields[7], fields[0] + fields[1] + fields[2] + fields[5] + fields[6], sum(fields[:8])
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    """What a test that launches a graph cost the machine: the CPU it used [core-s] and the share of the CPU that the
+    hypervisor took (steal) meanwhile. A graph on the wall clock needs most of the two cores, and a report of it is
+    judged beside these figures. Printed with the test's report and listed at the end of the session.
+    """
+    if item.get_closest_marker("graph") is None:
+        yield
+        return
+    steal0, busy0, all0 = cpu_times()
+    yield
+    steal1, busy1, all1 = cpu_times()
+    share = (steal1 - steal0) / max(all1 - all0, 1e-9)
+    item.user_properties += [("cpu_steal", share), ("cpu_used", busy1 - busy0)]
+    item.add_report_section("call", "host", f"the machine ran {busy1 - busy0:.0f} core-s of work, and the hypervisor "
+                                            f"took {100 * share:.0f} % of the CPU (steal) meanwhile")
+
+
+def pytest_terminal_summary(terminalreporter):
+    rows = [(r.nodeid, dict(r.user_properties), r.outcome) for stats in terminalreporter.stats.values()
+            for r in stats if getattr(r, "when", None) == "call" and "cpu_steal" in dict(r.user_properties)]
+    if rows:
+        terminalreporter.section("CPU used, and stolen by the hypervisor, during the graph tests (/proc/stat)")
+        for nodeid, props, outcome in rows:
+            terminalreporter.write_line(f"{props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  "
+                                        f"{outcome:7s} {nodeid}")

@@ -36,6 +36,23 @@ def test_pressing_moves_the_plate_away_and_settles_at_f_over_k():
     assert np.allclose(adm.offset[[0, 1, 3, 4, 5]], 0.0)
 
 
+def test_the_translational_offset_stops_at_max_offset():
+    """100 N on a 1000 N/m axis asks for 0.1 m of offset (f/K_d); with ``max_offset`` 0.03 m it stops at 0.03 m,
+    and along a tilted force (x and z) the clamp keeps the direction of the offset; with the bound above f/K_d, the
+    offset settles at f/K_d as without one.
+    """
+    xz = (1.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+    gains = {"mass": (4.0,) * 6, "damping": (800.0,) * 6, "stiffness": (1000.0,) * 6, "selection": xz}
+    push = np.array([60.0, 0.0, 80.0, 0.0, 0.0, 0.0])   # |f| = 100 N: f/K_d = (60, 0, 80) mm
+    clamped = Admittance(ImpedanceParams(**gains, max_offset=0.03))
+    free = Admittance(ImpedanceParams(**gains, max_offset=0.2))
+    for _ in range(3000):
+        a, b = clamped.step(push, 0.005), free.step(push, 0.005)
+    assert np.linalg.norm(a[:3]) == pytest.approx(0.03, rel=1e-12)
+    assert a[:3] == pytest.approx(0.03 * np.array([0.6, 0.0, 0.8]), abs=1e-12)
+    assert b[:3] == pytest.approx([0.06, 0.0, 0.08], rel=1e-3)
+
+
 def test_force_desired_is_tracked_with_zero_stiffness():
     """K_d = 0 makes the z axis an integrating force controller: at rest the force equals f_d (here the offset
     stops where a 1-D spring environment pushes back with exactly f_d).

@@ -58,7 +58,9 @@ def test_hexa_launch_runs_and_stops_cleanly():
         assert f"[launch] started {name}" in out.stdout
     assert "died" not in out.stdout
     stopped = yaml.safe_load(out.stdout.split("[launch] stopped: ")[1])
-    assert set(stopped.values()) == {0}, "every node exits by itself on SIGINT"
+    # a node that needed SIGTERM (-15) or SIGKILL (-9) is named, with the launcher's last lines
+    assert set(stopped.values()) == {0}, (f"every node exits by itself on SIGINT within 5 s: {stopped}\n"
+                                          + out.stdout[-2000:])
 
 
 @pytest.mark.slow

@@ -3,6 +3,8 @@ with the gains the study tunes, backlash, coupling and gravity on; measured agai
 """
 from __future__ import annotations
 
+import csv
+
 import numpy as np
 import pytest
 
@@ -49,3 +51,30 @@ def test_error_table_normalises_by_the_desired_range():
     np.testing.assert_allclose(table.mae, 0.5)
     np.testing.assert_allclose(table.mse, 0.25)
     np.testing.assert_allclose(table.nrmse, 0.5 / np.degrees(1.0))
+
+
+def test_the_position_command_identifies_tunes_and_tracks(hexa, tmp_path):
+    """``hexa experiment position --modes continuous``: the study from the command line. Its Table 1 CSV carries the
+    unloaded sweep's fit of each motor within 5 % of the plant's truth in a and c (eq. (24)), its Table 3 CSV the
+    helix in the one mode asked, whose MAE the printed Table 3 carries, and the figures are written.
+    """
+    code, out, err = hexa("experiment", "position", "--modes", "continuous", "--report", str(tmp_path))
+    assert code == 0, err
+    with (tmp_path / "position_table1_sysid.csv").open() as f:
+        table1 = list(csv.DictReader(f))
+    truth = {i + 1: m.model for i, m in enumerate(load_motors().motors)}
+    assert len(table1) == 6
+    for row in table1:
+        true = truth[int(row["motor"])]
+        assert float(row["true_a"]) == pytest.approx(true.a, rel=1e-12), row
+        assert float(row["true_c"]) == pytest.approx(true.c, rel=1e-12), row
+        for key, value in (("a", true.a), ("c", true.c)):
+            assert abs(float(row[f"unloaded_{key}"]) / value - 1.0) <= 0.05, (row["motor"], key, row[f"unloaded_{key}"])
+    with (tmp_path / "position_table3.csv").open() as f:
+        table3 = list(csv.DictReader(f))
+    assert [(r["mode"], int(r["motor"])) for r in table3] == [("continuous", i) for i in range(1, 7)]
+    printed = {int(line.split()[1]): float(line.split()[3]) for line in out.splitlines()
+               if line.startswith("continuous ") and len(line.split()) == 6}   # mode motor MSE MAE NRMSE corrections
+    assert printed == {int(r["motor"]): round(float(r["mae_deg"]), 4) for r in table3}, (printed, table3)
+    for name in ("position_sysid.png", "position_steps.png", "position_helix.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
