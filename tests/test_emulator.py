@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import select
+import signal
 import time
 
 import numpy as np
@@ -11,6 +12,7 @@ import pytest
 from hexa_hw_bridge import protocol as p
 from hexa_hw_bridge.board import BoardConfig
 from hexa_hw_bridge.emulator import Emulator, EmulatorParams, LinkFaults, Uart
+from hexa_hw_bridge.emulator_process import EmulatorProcess
 
 
 def test_a_frame_is_whole_only_after_its_time_on_the_wire():
@@ -94,3 +96,20 @@ def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
         os.close(host)
         emulator.link.close()
     assert [m.time_us for m in frames] == [0, 5000]
+
+
+def test_an_emulator_process_tells_why_it_exited(tmp_path):
+    """EmulatorProcess: refused options end the child before its tty exists, and the error says what the emulator
+    said (its stderr); an emulator that exits by itself later has a ``failure`` (here SIGKILL's -9), and one that
+    stop() ended has none.
+    """
+    with pytest.raises(RuntimeError, match="did not publish its tty.*need 0 < control_rate_hz"):
+        EmulatorProcess(tmp_path / "refused", "--rate", "-5")
+    died = EmulatorProcess(tmp_path / "died")
+    assert died.failure is None
+    died.signal(signal.SIGKILL)
+    died.proc.wait(timeout=10)
+    assert died.failure is not None and died.failure.startswith("exit code -9"), died.failure
+    with EmulatorProcess(tmp_path / "stopped") as stopped:
+        assert stopped.failure is None
+    assert stopped.failure is None and stopped.proc.returncode is not None

@@ -56,7 +56,10 @@ def probe():
 
 @pytest.fixture
 def emulators():
-    """Start emulators with ``emulators(link, *args)``; all are stopped after the test."""
+    """Start emulators with ``emulators(link, *args)``; all are stopped after the test, and one that exited by
+    itself during it is an error of the test, with its reason (the PyBullet robot's MechanismBrokenError ended an
+    emulator in a run whose test then failed on "39" F/T readings).
+    """
     started: list[EmulatorProcess] = []
 
     def make(link: Path, *args: str, realtime: bool = False) -> EmulatorProcess:
@@ -64,8 +67,10 @@ def emulators():
         return started[-1]
 
     yield make
+    died = [f"{emulator.link.name}: {emulator.failure}" for emulator in started if emulator.failure]
     for emulator in started:
         emulator.stop()
+    assert not died, f"the board emulator exited during the test: {died}"
 
 
 def silent_reports(launcher, since: float) -> list[str]:

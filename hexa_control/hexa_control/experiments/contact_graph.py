@@ -77,16 +77,21 @@ def hw_config(setup: ContactConfig) -> ContactConfig:
 @contextlib.contextmanager
 def _hardware(directory: Path, setup: ContactConfig, params: dict, baud: int, node_log, link_faults=()):
     """The emulated robot of ``setup`` (and ``link_faults``, the emulator's fault options) and the hw graph on its
-    tty; yields the graph and when to tare [s from the first x_d].
+    tty; yields the graph and when to tare [s from the first x_d]. RuntimeError, with its reason, when the emulator
+    exited during the run.
     """
     from hexa_hw_bridge.emulator_process import EmulatorProcess  # the hardware path only when asked
 
     with EmulatorProcess(directory / "tty", "--baud", str(baud), *link_faults,
                          *emulator_arguments(setup)) as emulator:
         tare_at = params["hexa_supervisor"]["trial_start"] - HW_TARE
-        yield hw_contact_graph(directory, emulator.link, params, baud), tare_at
-        for _, line in emulator.lines:
-            node_log(f"[emulator] {line}")
+        try:
+            yield hw_contact_graph(directory, emulator.link, params, baud), tare_at
+        finally:   # also after a trial that timed out: the emulator's exit is then the cause to tell
+            for _, line in emulator.lines:
+                node_log(f"[emulator] {line}")
+            if emulator.failure:
+                raise RuntimeError(f"the board emulator exited during the run: {emulator.failure}")
 
 
 def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> float:
