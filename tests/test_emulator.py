@@ -98,6 +98,7 @@ def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
     assert [m.time_us for m in frames] == [0, 5000]
 
 
+@pytest.mark.slow   # three emulator processes: 6 s
 def test_an_emulator_process_tells_why_it_exited(tmp_path):
     """EmulatorProcess: refused options end the child before its tty exists, and the error says what the emulator
     said (its stderr); an emulator that exits by itself later has a ``failure`` (here SIGKILL's -9), and one that
