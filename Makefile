@@ -37,8 +37,8 @@ $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 # tests leave background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one
 # process), and first: the CI VM is burstable, and after a stretch at full speed its hypervisor takes most of the
 # CPU (docs/testing.md). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own:
-# tests/conftest.py), a module to a worker (--dist loadscope: a module's fixtures are built once, and the 40-trial
-# ILC fixture is not run on both). Both passes run, and the target fails if either did.
+# tests/conftest.py), a module to a worker (--dist loadscope: a module's fixtures are built once; the 40-trial ILC
+# fixture's tests could land on both workers). Both passes run, and the target fails if either did.
 test: setup
 	$(PY) -m pytest -m graph --durations=15; graph=$$?; \
 	$(PY) -m pytest -m "not graph" -n 2 --dist loadscope --durations=10; rest=$$?; \
