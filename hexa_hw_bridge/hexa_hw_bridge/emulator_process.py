@@ -51,9 +51,12 @@ class EmulatorProcess:
             self.lines.append((time.monotonic(), line.strip()))
 
     def _read_errors(self) -> None:
-        for line in self.proc.stderr:
+        for line in self.proc.stderr:   # drained to the end: a full pipe would block the emulator
             self.errors.append(line.rstrip())
-            sys.stderr.write(line)
+            try:
+                sys.stderr.write(line)
+            except (OSError, ValueError):   # this process's stderr closed (a test's capture ended)
+                pass
 
     @property
     def failure(self) -> str | None:
