@@ -82,6 +82,7 @@ def pytest_runtest_call(item):
 
 
 def pytest_terminal_summary(terminalreporter):
+    """The graph tests' CPU figures (pytest_runtest_call above), one line each, after the session."""
     rows = [(r.nodeid, dict(r.user_properties), r.outcome) for stats in terminalreporter.stats.values()
             for r in stats if getattr(r, "when", None) == "call" and "cpu_steal" in dict(r.user_properties)]
     if rows:
