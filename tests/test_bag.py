@@ -33,6 +33,10 @@ from hexa_cli.bag import PLAY_DEPTH, BagRecorder, bag_info, play_bag, playback_q
 from hexa_cli.main import main as hexa_main
 from hexa_msgs_py.qos import CLOCK_QOS, STATE_QOS
 
+# DDS sessions, a recorder and a player: 3-13 s a test on the 2-core AMD EPYC VM, and their timing judged beside
+# the fast set's other worker failed there in 4 of 7 runs (a play timing, a loop's stop, an MCAP record; 2026-12-21)
+pytestmark = pytest.mark.slow
+
 N = 100          # messages per topic
 RATE = 100.0     # [Hz] of the source
 TOPICS = ["/bag/x", "/bag/joint_states"]

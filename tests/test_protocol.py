@@ -107,6 +107,7 @@ def corrupt(frame: bytes, rng: random.Random) -> bytes:
     return bytes(data)
 
 
+@pytest.mark.slow   # 8 s (2-core AMD EPYC VM, 2026-12-21)
 def test_fuzz_corpus_of_100000_frames():
     rng = random.Random(20261213)
     n = 100_000

@@ -37,6 +37,7 @@ def lsim_sweep(model: MotorModel, chirp: ChirpParams, friction: float = 0.0) -> 
     return Sweep(motor=0, time=fine[::step], voltage=volts[::step], angle=quantise(theta[::step], RES))
 
 
+@pytest.mark.slow   # 9 s (2-core AMD EPYC VM, 2026-12-21)
 def test_fit_recovers_eq_24_from_an_independent_simulation_through_the_encoder():
     truth = MotorModel(a=34.92, b=0.07, c=37.69)
     chirp = StudyConfig().unloaded
@@ -47,6 +48,7 @@ def test_fit_recovers_eq_24_from_an_independent_simulation_through_the_encoder()
         assert fit.fit_percent > 99.0 and fit.residual_rms < RES
 
 
+@pytest.mark.slow   # 6.5 s
 def test_without_its_friction_term_the_paper_model_is_biased():
     truth = MotorModel(a=34.92, b=0.07, c=37.69)
     sweep = lsim_sweep(truth, ChirpParams(amplitude=3.0, bias=4.0, hold_gain=0.0), friction=0.45)
@@ -167,6 +169,7 @@ def test_step_responses_rank_the_rules_as_their_designs_promise():
         assert abs(r.steady_state_error) < RES and np.isfinite(r.settling_time)
 
 
+@pytest.mark.slow   # 8.6 s
 def test_a_sweep_with_late_samples_is_fitted_with_the_holds_it_had():
     """Every 20th sample 2 ms late (the voltage held that much longer), as on DDS under load."""
     truth = MotorModel(a=34.92, b=0.07, c=37.69)
