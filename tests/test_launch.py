@@ -50,13 +50,18 @@ def test_unknown_graph_and_argument():
 
 
 @pytest.mark.slow
-def test_hexa_launch_runs_and_stops_cleanly():
-    out = subprocess.run([sys.executable, "-m", "hexa_cli.main", "launch", "sim", "--duration", "6"],
+@pytest.mark.parametrize("duration", ["6", "1"])
+def test_hexa_launch_runs_and_stops_cleanly(duration):
+    """Every node exits by itself on the launcher's SIGINT, running (6 s) or still starting (1 s: most nodes are
+    importing; when the signal only set a flag there, three nodes were still importing 5 s later and got SIGTERM on
+    the 2-core AMD EPYC VM, 2026-12-21).
+    """
+    out = subprocess.run([sys.executable, "-m", "hexa_cli.main", "launch", "sim", "--duration", duration],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     for name in ("hexa_plant", "hexa_kinematics", "motor_6_pid", "hexa_trajectory"):
         assert f"[launch] started {name}" in out.stdout
-    assert "died" not in out.stdout
+    assert "died" not in out.stdout and "Traceback" not in out.stdout, out.stdout[-3000:]
     stopped = yaml.safe_load(out.stdout.split("[launch] stopped: ")[1])
     # a node that needed SIGTERM (-15) or SIGKILL (-9) is named, with the launcher's last lines
     assert set(stopped.values()) == {0}, (f"every node exits by itself on SIGINT within 5 s: {stopped}\n"

@@ -5,7 +5,7 @@ import sys
 
 from hexa_msgs_py import stop
 
-stop.install()  # first: a SIGINT during the node's imports must not kill it with KeyboardInterrupt
+stop.install(immediate=True)  # first: a SIGINT during the node's imports ends it at once, cleanly (exit 0)
 
 from hexa_cli.graph import GraphError, resolve_entry_point  # noqa: E402
 
@@ -16,6 +16,7 @@ def run_executable(package: str, executable: str, args: list[str]) -> int:
     except GraphError as err:
         print(f"hexa run: {err}", file=sys.stderr)
         return 2
+    stop.install()  # the node is about to be built: from now on a signal is a request that its runner honours
     if stop.requested():
         return 0  # stopped before the node existed
     return int(main([executable, *args]) or 0)
