@@ -6,8 +6,8 @@ cleanly. :func:`install` replaces the handlers: with ``immediate``, for the impo
 participant exists, the signal ends the process at once with exit code 0 (``os._exit`` after flushing the output:
 there is nothing to tear down, and a SystemExit raised into an import in progress became an ImportError, exit code 1,
 when it landed in rclpy's C extension's initialisation); otherwise it sets a flag that the runner checks once the
-node exists and while it spins. (Recorded only, a SIGINT during the imports waited for them to end: with eleven
-nodes starting on two cores that took more than the launcher's 5 s before its SIGTERM.)
+node exists and while it spins. (A flag alone would wait for the imports to end, which on a loaded host can take
+longer than the launcher waits before its SIGTERM.)
 """
 from __future__ import annotations
 
