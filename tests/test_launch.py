@@ -103,4 +103,10 @@ def test_sigint_during_start_up_is_a_clean_exit(delay):
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=30) == 0, proc.stderr.read()[-2000:]
+    try:
+        _, err = proc.communicate(timeout=30)
+    finally:   # a node that missed the signal must not run on beside the later tests (one did, at 57 % of a core)
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0, err[-2000:]
