@@ -31,20 +31,21 @@ def main(argv: list[str]) -> int:
     parser.add_argument("seconds", type=float, nargs="?", default=22.0, help="how long to hold [s] (default 22)")
     parser.add_argument("--realtime", action="store_true", help="the emulator at SCHED_FIFO")
     args = parser.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        emulator = EmulatorProcess(Path(tmp) / "tty", "--plant", "pybullet", realtime=args.realtime)
-        probe = Probe({names.JOINT_STATES: JointState, names.BRIDGE_VOLTAGE: JointState})
+    with tempfile.TemporaryDirectory() as tmp, \
+            EmulatorProcess(Path(tmp) / "tty", "--plant", "pybullet", realtime=args.realtime) as emulator:
         graph = override(load_graph("hw", {"port": str(emulator.link), "panel": "false"}), Path(tmp),
                          {"hexa_trajectory": {"start_delay": args.seconds + 30.0}})
-        launcher = Launcher(graph, echo=lambda line: None).start()
-        t0 = time.monotonic()
+        probe = Probe({names.JOINT_STATES: JointState, names.BRIDGE_VOLTAGE: JointState})
         try:
-            time.sleep(args.seconds)
-        finally:
-            launcher.stop()
+            launcher = Launcher(graph, echo=lambda line: None).start()
+            t0 = time.monotonic()
+            try:
+                time.sleep(args.seconds)
+            finally:
+                launcher.stop()
+        finally:   # nothing left running after an error either: the emulator is stopped by its with
             probe.close()
-            failure = emulator.failure
-            emulator.stop()
+        failure = emulator.failure
     states, volts = probe.take(names.JOINT_STATES), probe.take(names.BRIDGE_VOLTAGE)
     t_q = np.array([t for t, _ in states]) - t0
     q = np.array([m.position for _, m in states]).reshape(-1, 6)
