@@ -39,10 +39,13 @@ $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 # CPU (docs/testing.md). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own:
 # tests/conftest.py), a module to a worker (--dist loadscope: a module's fixtures are built once; the 40-trial ILC
 # fixture's tests could land on both workers). Both passes run, and the target fails if either did.
+# At the end, both passes' host speed, the graph tests' CPU and every failure's reason, one line each (a CI log's
+# tail is often all that is read).
 test: setup
-	$(PY) -m pytest -m graph --durations=15; graph=$$?; \
-	$(PY) -m pytest -m "not graph" -n 2 --dist loadscope --durations=10; rest=$$?; \
-	test $$graph -eq 0 -a $$rest -eq 0
+	rm -f .ros_log/summary.txt; mkdir -p .ros_log
+	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m graph --durations=15; graph=$$?; \
+	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m "not graph" -n 2 --dist loadscope --durations=10; \
+	rest=$$?; cat .ros_log/summary.txt; test $$graph -eq 0 -a $$rest -eq 0
 
 test-fast: setup
 	$(PY) -m pytest -m "not slow" -n 2

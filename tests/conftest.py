@@ -5,6 +5,7 @@ import hashlib
 import os
 import random
 import tempfile
+import time
 
 import pytest
 from hypothesis import HealthCheck, settings
@@ -24,6 +25,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 settings.register_profile("hexa", deadline=None, suppress_health_check=[HealthCheck.too_slow],
                           derandomize=True, max_examples=300)
 settings.load_profile("hexa")
+_SPEED = pytest.StashKey[float]()
 
 
 @pytest.fixture(scope="session")
@@ -81,12 +83,49 @@ def pytest_runtest_call(item):
                                             f"took {100 * share:.0f} % of the CPU (steal) meanwhile")
 
 
+def host_speed() -> float:
+    """A fixed pure-Python workload's best time of five [ms]: a figure of the host's single-core speed beside the
+    graph tests' results (a timing-bound test's failure means little on a host several times slower).
+    """
+    def once() -> float:
+        start, total = time.perf_counter(), 0
+        for i in range(300_000):
+            total += i * i
+        return time.perf_counter() - start
+    return 1e3 * min(once() for _ in range(5))
+
+
+def pytest_sessionstart(session):
+    session.config.stash[_SPEED] = host_speed()
+
+
 def pytest_terminal_summary(terminalreporter):
-    """The graph tests' CPU figures (pytest_runtest_call above), one line each, after the session."""
+    """The graph tests' CPU figures (pytest_runtest_call above), one line each, after the session, and the host's
+    speed; the same lines, with each failure's reason, are appended to the file ``$HEXA_TEST_SUMMARY`` names (the
+    Makefile prints it after both passes, where a CI log's tail shows it).
+    """
     rows = [(r.nodeid, dict(r.user_properties), r.outcome) for stats in terminalreporter.stats.values()
             for r in stats if getattr(r, "when", None) == "call" and "cpu_steal" in dict(r.user_properties)]
-    if rows:
+    lines = [f"{props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  {outcome:7s} {nodeid}"
+             for nodeid, props, outcome in rows]
+    if lines:
         terminalreporter.section("CPU used, and stolen by the hypervisor, during the graph tests (/proc/stat)")
-        for nodeid, props, outcome in rows:
-            terminalreporter.write_line(f"{props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  "
-                                        f"{outcome:7s} {nodeid}")
+        for line in lines:
+            terminalreporter.write_line(line)
+    speed = f"host speed: a pure-Python reference loop took {terminalreporter.config.stash[_SPEED]:.1f} ms " \
+            f"(docs/testing.md: 20-37 ms on the project's VMs)"
+    terminalreporter.write_line(speed)
+    path = os.environ.get("HEXA_TEST_SUMMARY")
+    if path:
+        failed = [f"{r.outcome.upper()} {r.nodeid} ({r.when}): {_reason(r)}" for key in ("failed", "error")
+                  for r in terminalreporter.stats.get(key, [])]
+        marks = terminalreporter.config.getoption("markexpr") or "all"
+        with open(path, "a") as f:
+            f.write("\n".join([f"== pytest -m {marks!r}: {speed}", *lines, *failed]) + "\n")
+
+
+def _reason(report) -> str:
+    """A failed report's one-line reason (its exception's message, first line, at most 300 characters)."""
+    crash = getattr(report.longrepr, "reprcrash", None)
+    text = crash.message if crash is not None else str(report.longrepr)
+    return text.splitlines()[0][:300] if text else "?"
