@@ -22,7 +22,8 @@ HOME = np.full(6, 0.56)
 
 class SimLink:
     """BoardLink's methods over a Board, on the test's clock: what the host sends reaches the board at once, what the
-    board sends is read at the next poll. ``fail``: the port fails at the next call.
+    board sends is read at the next poll. ``fail``: the port fails at the next call; ``frozen``: the board's firmware
+    stands still (it takes nothing, sends nothing and its clock does not run for it), as the emulator's SIGUSR1.
     """
 
     def __init__(self, board: Board, clock) -> None:
@@ -31,7 +32,7 @@ class SimLink:
         self.decoder = p.Decoder()
         self.pending = bytearray()
         self.sent: list = []
-        self.fail = False
+        self.fail = self.frozen = False
         self._seq = 0
 
     def open(self, timeout: float) -> p.HelloAck:
@@ -47,12 +48,15 @@ class SimLink:
             raise LinkLost("sim: write failed")
         self.sent.append((self.clock.now, message))
         seq, self._seq = self._seq, (self._seq + 1) & 0xFFFF
-        self.pending += self.firmware.receive(p.encode(message, seq), self.clock.now)
+        if not self.frozen:
+            self.pending += self.firmware.receive(p.encode(message, seq), self.clock.now)
         return seq
 
     def poll(self, timeout: float = 0.0) -> list:
         if self.fail:
             raise LinkLost("sim: read failed")
+        if self.frozen:
+            return []
         data = bytes(self.pending) + self.firmware.tick(self.clock.now)
         self.pending.clear()
         return [m for _, m in self.decoder.feed(data)]
@@ -174,6 +178,65 @@ def test_the_keepalive_feeds_the_watchdog_without_commands_and_a_trip_is_reenabl
     assert rig.board.watchdog_trips and rig.board.state == p.BoardState.DISABLED
     rig.run(0.1)
     assert rig.sup.watchdog_trips == 1 and rig.board.state == p.BoardState.ENABLED   # enabled again
+
+
+def trip(rig, board_freezes: bool = False) -> None:
+    """This process stalls for 100 ms (the board's 50 ms watchdog trips), or, ``board_freezes``, the board does
+    while this process goes on sending; then both run 0.2 s.
+    """
+    if board_freezes:
+        rig.links[-1].frozen = True
+        rig.run(0.1)
+        rig.links[-1].frozen = False
+    else:
+        rig.run(0.1, board_runs=False)
+    rig.run(0.2)
+
+
+def test_repeated_stalls_of_the_bridge_estop_the_board_until_reset():
+    rig = Rig(host_stall_limit=3, host_stall_window=10.0)
+    rig.out.volts = 1.0
+    rig.run(0.2)
+    for _ in range(4):   # stalls shorter than the board's 50 ms watchdog trip nothing and count for nothing
+        rig.run(0.04, board_runs=False)
+        rig.run(0.1)
+    assert not rig.board.watchdog_trips and rig.board.state == p.BoardState.ENABLED and not rig.sup.stall_estop
+    for _ in range(2):
+        trip(rig)
+        assert rig.board.state == p.BoardState.ENABLED and not rig.sup.stall_estop   # enabled again after each
+    # the third within 10 s: e-stopped, said why, and no Enable after it, also through a reboot (which forgets the
+    # board's e-stop) and a deactivate/activate
+    trip(rig)
+    assert rig.sup.watchdog_trips == 3 and rig.board.state == p.BoardState.ESTOP
+    level, message, _ = rig.sup.diagnostics(rig.now)
+    assert level == "error" and "3 stalls of this bridge within 10 s" in message, message
+    assert any(lv == "error" and "~/estop_reset" in text for lv, text in rig.out.lines)
+    latched = rig.now
+    rig.board.reboot(rig.now)
+    rig.run(0.3)
+    rig.sup.deactivate()
+    assert rig.sup.activate(rig.now)
+    rig.run(0.3)
+    assert not rig.frames_sent(p.Enable, since=latched)
+    assert rig.board.state != p.BoardState.ENABLED and np.all(rig.board.voltage == 0.0)
+    # the release enables the board; the count starts afresh: one trip is enabled again
+    assert rig.sup.estop_reset(rig.now)[0]
+    rig.run(0.1)
+    assert rig.board.state == p.BoardState.ENABLED and "stalls" not in rig.sup.diagnostics(rig.now)[1]
+    trip(rig)
+    assert rig.board.state == p.BoardState.ENABLED and not rig.sup.stall_estop
+
+
+@pytest.mark.parametrize("limit, window, board_freezes", [(3, 0.5, False), (0, 10.0, False), (3, 10.0, True)],
+                         ids=["stalls-apart", "limit-0", "the-board-froze"])
+def test_watchdog_trips_apart_without_a_limit_or_behind_a_frozen_board_are_enabled_again(limit, window, board_freezes):
+    rig = Rig(host_stall_limit=limit, host_stall_window=window)
+    for _ in range(4):
+        # 0.6 s apart: more than 0.5 s; a frozen board's trip is not this host's, which sent throughout
+        trip(rig, board_freezes)
+        rig.run(0.3)
+        assert rig.board.state == p.BoardState.ENABLED and not rig.sup.stall_estop
+    assert rig.sup.watchdog_trips == 4
 
 
 def test_a_reboot_is_seen_by_the_clock_going_back_and_the_board_is_greeted_and_enabled():

@@ -7,6 +7,13 @@
 - **The board's state.** While active, a board that reports itself off (its watchdog tripped, an Enable lost, a
   reboot) gets Hello and Enable again, at most every ``ENABLE_RETRY``; watchdog trips and reboots (the board
   clock going back) are counted.
+- **A host that cannot keep the rate.** ``host_stall_limit`` stalls of this bridge within ``host_stall_window``
+  e-stop the board: a gap between its Command frames of the firmware's watchdog time (``BOARD_WATCHDOG``) or more,
+  while active, switched an enabled board's motors off, and enabling it once more drives the arms with what the PIDs
+  computed while they sank (seen on a starved 2-core host: 2-3 trips a second, the arms swinging up to 1.8 rad at
+  12 V until the emulated mechanism broke). The stalls are judged on this host's own clock, not by the trips the
+  board reports: a starved bridge loses Feedback frames, and with them most trips (2 seen of 9 in 1.5 s). A trip
+  behind a frozen board or a cut link, while this host kept sending, is not a stall. ``~/estop_reset`` releases it.
 - **Silence.** No Feedback for ``missed_frames`` periods: the board is reported silent; no F/T reading for
   ``missed_frames`` periods of ``ft_rate_hz``: the sensor is. A missing reading is never replaced by a zero.
 - **The link.** A lost port is closed and reopened with exponential backoff; a board that answers with another
@@ -47,6 +54,7 @@ BACKOFF_START = 0.2   # [s] first wait before reconnecting; doubles up to backof
 SILENCE_LOG = 1.0     # [s] at most one silence report of the board (and one of the F/T sensor) this often
 UNCONFIRMED = 2000    # Commands kept until a Feedback names them
 UNAPPLIED = 0.1       # [s] a Command no Feedback named this long after its arrival was not applied
+BOARD_WATCHDOG = 0.05  # [s] the firmware's watchdog (PROTOCOL.md): a gap between Command frames this long is a stall
 
 
 @dataclass(frozen=True)
@@ -65,6 +73,12 @@ class BridgeParams:
     backoff_max: float = spec(5.0, "longest wait between reconnection attempts [s]", low=0.05, high=120.0)
     autostart: bool = spec(True, "configure and activate at start, retrying until the port appears",
                            read_only=True)
+    host_stall_limit: int = spec(3, "stalls of this bridge (no Command frame for the board's 50 ms watchdog time, "
+                                    "while active) within host_stall_window that e-stop the board: this host cannot "
+                                    "keep the loop's rate; 0: never (the board is enabled again after each trip)",
+                                 low=0, high=1000)
+    host_stall_window: float = spec(10.0, "the window [s] over which the bridge's stalls are counted", low=0.1,
+                                    high=3600.0)
     thread_priority: int = spec(50, "SCHED_FIFO priority of this node's threads (1-99; 0: normal scheduling), as "
                                     "ros2_control's controller_manager takes; needs CAP_SYS_NICE or an rtprio limit",
                                 low=0, high=99, read_only=True)
@@ -120,6 +134,8 @@ class LinkSupervisor:
         self.status: p.Status | None = None
         self.faults = 0
         self.reconnects = self.watchdog_trips = self.reboots = 0
+        self._stalls: list[float] = []   # [s] when this bridge's stalls ended, since the last e-stop release
+        self.stall_estop = False   # too many stalls: the board is e-stopped until estop_reset
         self.silences = self.ft_silences = 0   # times the board (the F/T sensor) went silent
         self._board_clock = BoardClock()
         self._ft_extra = 0.0   # [s] a FeedbackFt's longer time on the wire than a Feedback's
@@ -200,6 +216,7 @@ class LinkSupervisor:
     # --- lifecycle ----------------------------------------------------------------------------------------
     def activate(self, now: float) -> bool:
         self.want_active = True
+        self._last_write = None   # no Command while inactive: that gap is not a stall
         self.active = self.enable(now)
         return self.active
 
@@ -217,8 +234,11 @@ class LinkSupervisor:
         self.disconnect("shut down")
 
     def enable(self, now: float) -> bool:
+        """Send Enable; False without a link. After too many watchdog trips nothing is sent (the board stays off,
+        also after a reboot, which forgets its e-stop) until :meth:`estop_reset`, as an e-stopped board ignores Enable.
+        """
         self._last_enable = now
-        return self.send(p.Enable())
+        return True if self.stall_estop else self.send(p.Enable())
 
     # --- commands -----------------------------------------------------------------------------------------
     def command(self, index: int, voltage: float, now: float) -> None:
@@ -244,6 +264,9 @@ class LinkSupervisor:
         seq = self._write(p.Command(millivolts))
         if seq is not None:   # the board applies it on arrival: after the Command before it, one frame time on
             arrival = max(now, self._wire_free) + self._command_wire   # the wire (other frames neglected)
+            if self.active and self._last_write is not None and now - self._last_write >= BOARD_WATCHDOG:
+                self._on_stall(now, now - self._last_write)
+            self._last_write = now
             self._wire_free = arrival
             self._unconfirmed[seq] = (arrival, [1e-3 * mv for mv in millivolts])
             if len(self._unconfirmed) > UNCONFIRMED:
@@ -255,6 +278,7 @@ class LinkSupervisor:
         self._wire_free = -math.inf      # [s] when the line toward the board is free
         self._applied_seq: int | None = None
         self._last_latch = -math.inf     # [s] the stamp of the last Feedback
+        self._last_write: float | None = None   # [s] when the last Command frame was written
 
     def _confirm(self, seq: int, latch: float, applying: bool) -> None:
         """A Feedback latched at ``latch`` [s] says Command ``seq`` was the last the board applied: report it and
@@ -340,23 +364,39 @@ class LinkSupervisor:
         self.ft_silent = ft_silent
 
     def _on_faults(self, faults: int, now: float) -> None:
-        """Count and report a watchdog trip; while active, enable a board that says it is off (the trip, or an
-        Enable lost on the wire), at most every ENABLE_RETRY.
+        """Count and report a watchdog trip; while active and not e-stopped by the trips, enable a board that says
+        it is off (the trip, or an Enable lost on the wire), at most every ENABLE_RETRY.
         """
         if faults & p.FaultFlags.WATCHDOG and not self.faults & p.FaultFlags.WATCHDOG and self.want_active:
             # the board switched the motors off because our frames stopped for its watchdog time (this process
             # stalled, or the link dropped them)
             self.watchdog_trips += 1
-            self.outputs.log("warning", "the board's watchdog tripped (no frame from the bridge in time): enabling "
-                                        "it again")
+            if not self.stall_estop:
+                self.outputs.log("warning", "the board's watchdog tripped (no frame from the bridge in time): enabling "
+                                            "it again")
         self.faults = faults
         off = faults & p.FaultFlags.WATCHDOG or (self.status is not None
                                                  and self.status.state == p.BoardState.DISABLED)
-        if self.active and off and not faults & p.FaultFlags.ESTOP and now - self._last_enable >= ENABLE_RETRY:
+        if self.active and off and not faults & p.FaultFlags.ESTOP and not self.stall_estop and \
+                now - self._last_enable >= ENABLE_RETRY:
             # with a Hello first: a board that rebooted without its time going back (up for more than half a
             # wrap) ignores Enable until it is greeted again; a greeted board just answers HelloAck
             self.send(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH))
             self.enable(now)
+
+    def _on_stall(self, now: float, gap: float) -> None:
+        """No Command frame went out for ``gap`` [s] up to ``now``: the ``host_stall_limit``-th such stall within
+        ``host_stall_window`` e-stops the board (and no Enable follows) until :meth:`estop_reset`.
+        """
+        limit, window = self.params.host_stall_limit, self.params.host_stall_window
+        self._stalls = [t for t in self._stalls if now - t < window] + [now]
+        if limit and len(self._stalls) >= limit and not self.stall_estop:
+            self.stall_estop = True
+            self.send(p.EStop())
+            self.outputs.log("error", f"this bridge stalled {len(self._stalls)} times within {window:g} s (the last "
+                                      f"{1e3 * gap:.0f} ms without a Command frame, the board's watchdog being "
+                                      f"{1e3 * BOARD_WATCHDOG:.0f} ms): this host does not keep the loop's rate; "
+                                      f"e-stopped the board, latched until ~/estop_reset")
 
     def _on_feedback(self, fb: p.Feedback, now: float) -> None:
         """The encoder angles (and the F/T reading of a FeedbackFt), stamped with the board's latch time."""
@@ -403,7 +443,13 @@ class LinkSupervisor:
         return ok, message
 
     def estop_reset(self, now: float) -> tuple[bool, str]:
+        """Release the e-stop (the operator's, or the watchdog trips'): EStopReset and Enable."""
+        stall_estop, self.stall_estop = self.stall_estop, False
         ok = self.send(p.EStopReset()) and self.enable(now)
+        if ok:
+            self._stalls = []
+        else:
+            self.stall_estop = stall_estop
         return ok, "e-stop released, board enabled" if ok else "no link to the board"
 
     def tare(self) -> bool:
@@ -428,6 +474,9 @@ class LinkSupervisor:
                 values["board_state"] = ("disabled", "enabled", "estop")[min(self.status.state, 2)]
             if self.silent:
                 level, message = "error", "board silent: no Feedback"
+            elif self.stall_estop:
+                level, message = "error", (f"e-stopped after {self.params.host_stall_limit} stalls of this bridge "
+                                           f"within {self.params.host_stall_window:g} s (~/estop_reset releases it)")
             elif self.ft_silent:
                 level, message = "error", "F/T sensor silent: no reading (force control holds)"
             elif self.faults & (p.FaultFlags.WATCHDOG | p.FaultFlags.ESTOP | p.FaultFlags.OVER_CURRENT):
