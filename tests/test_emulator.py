@@ -11,7 +11,7 @@ import pytest
 
 from hexa_hw_bridge import protocol as p
 from hexa_hw_bridge.board import BoardConfig
-from hexa_hw_bridge.emulator import Emulator, EmulatorParams, LinkFaults, Uart
+from hexa_hw_bridge.emulator import Emulator, EmulatorParams, LinkFaults, Uart, frames_in
 from hexa_hw_bridge.emulator_process import EmulatorProcess
 
 
@@ -96,6 +96,45 @@ def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
         os.close(host)
         emulator.link.close()
     assert [m.time_us for m in frames] == [0, 5000]
+
+
+def test_frames_read_at_once_are_cut_where_they_end():
+    frames = [p.encode(p.Command((k,) * 6), k) for k in range(3)]
+    data = b"".join(frames) + frames[0][:5]   # three frames and the start of a fourth
+    assert frames_in(data) == [*frames, frames[0][:5]]
+    assert frames_in(b"") == [] and frames_in(b"\x00\x00") == [b"\x00\x00"]
+
+
+@pytest.mark.parametrize("host_writes", [True, False], ids=["host-wrote-every-5ms", "host-silent"])
+def test_a_stall_of_the_emulator_is_no_watchdog_trip_but_a_silent_host_is(tmp_path, host_writes):
+    """The board is enabled; then the emulator's loop stalls 100 ms while the host writes a Command every 5 ms (20
+    frames, read at once when the loop wakes): the board's 50 ms watchdog does not trip, as a real board's would not.
+    Taken all at the last one's arrival, the frames left a 64 ms gap before the wake. A host that wrote nothing over
+    the 100 ms, with the loop running every millisecond, trips it.
+    """
+    emulator = Emulator(EmulatorParams(link=tmp_path / "tty"))
+    host = os.open(tmp_path / "tty", os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+    try:
+        now = emulator.board.boot
+        os.write(host, p.encode(p.Hello(p.PROTOCOL_VERSION, p.SCHEMA_HASH), 0) + p.encode(p.Enable(), 1))
+        for _ in range(20):
+            now += 0.001
+            time.sleep(0.002)   # the kernel hands the slave's bytes to the master asynchronously
+            emulator.step(now)
+            os.write(host, p.encode(p.Command((0,) * 6), 2))
+        assert emulator.board.state == p.BoardState.ENABLED
+        if host_writes:
+            os.write(host, b"".join(p.encode(p.Command((0,) * 6), 3 + k) for k in range(20)))
+            time.sleep(0.05)
+            emulator.step(now + 0.1)
+        else:
+            for _ in range(100):
+                now += 0.001
+                emulator.step(now)
+    finally:
+        os.close(host)
+        emulator.link.close()
+    assert bool(emulator.board.watchdog_trips) != host_writes, emulator.board.watchdog_trips
 
 
 @pytest.mark.slow   # three emulator processes: 6 s

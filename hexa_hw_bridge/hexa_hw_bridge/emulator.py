@@ -39,7 +39,7 @@ from . import protocol as p
 from .board import Board, BoardConfig
 from .realtime import set_fifo
 
-__all__ = ["LinkFaults", "Uart", "PtyLink", "EmulatorParams", "Emulator", "plant_params", "main"]
+__all__ = ["LinkFaults", "Uart", "frames_in", "PtyLink", "EmulatorParams", "Emulator", "plant_params", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
 ESTOP_WATCH = 2.0     # [s] after an e-stop, the robot's true contact force is watched this long
@@ -86,7 +86,6 @@ class Uart:
         self.byte_time = 10.0 / baud
         self.buffer = buffer
         self.overflowed = 0
-        self.last_arrival = -math.inf
         self._queue: deque[list] = deque()   # [start of the first byte's transmission [s], bytes]
         self._free_at = -math.inf
 
@@ -104,27 +103,36 @@ class Uart:
         self._free_at = start + len(data) * self.byte_time
 
     def arrived(self, now: float) -> bytes:
-        """The bytes whose last bit is at the far end by ``now``; :attr:`last_arrival` [s] is when the last of them
-        was.
-        """
-        out = bytearray()
+        """The bytes whose last bit is at the far end by ``now``."""
+        return b"".join(data for _, data in self.arrivals(now))
+
+    def arrivals(self, now: float) -> list[tuple[float, bytes]]:
+        """:meth:`arrived`'s bytes in the pieces they were sent in, each with the time [s] its last byte arrived."""
+        out = []
         while self._queue:
             start, data = self._queue[0]
             n = min(len(data), int((now - start) / self.byte_time + 1e-9))
             if n <= 0:
                 break
-            out += data[:n]
-            self.last_arrival = start + n * self.byte_time
+            out.append((start + n * self.byte_time, bytes(data[:n])))
             del data[:n]
             if data:
                 self._queue[0][0] = start + n * self.byte_time
                 break
             self._queue.popleft()
-        return bytes(out)
+        return out
 
     def clear(self) -> None:
         self._queue.clear()
         self._free_at = -math.inf
+
+
+def frames_in(data: bytes) -> list[bytes]:
+    """``data`` cut after each frame's closing delimiter (a 0x00 after a byte that is not), so that each piece
+    holds a frame's end (or the bytes after the last one); the pieces joined are ``data``.
+    """
+    cuts = [k + 1 for k in range(1, len(data)) if data[k] == 0 and data[k - 1] != 0]
+    return [data[a:b] for a, b in zip([0, *cuts], [*cuts, len(data)], strict=True) if a < b]
 
 
 class PtyLink:
@@ -245,15 +253,21 @@ class Emulator:
         except OSError:   # EIO: nobody has the slave open (it stays open here, so this is rare)
             data = b""
         # what the host wrote while this loop slept (or the host stalled it) was on the wire since the last read: a
-        # stall of the emulator must not delay the host's frames into a false watchdog trip
-        self._up.send(self.faults_in.apply(data), now, since=self._last_read)
+        # stall of the emulator must not delay the host's frames into a false watchdog trip. When, and so how far
+        # apart, the host wrote several frames read at once is unknown: they are taken as written evenly over the
+        # time since the last read, the first at it (a host writing every 5 ms read after a 100 ms stall of this
+        # loop does not trip the board's 50 ms watchdog, as it would not trip a real board's, which never stalls)
+        pieces = frames_in(self.faults_in.apply(data))
+        for k, piece in enumerate(pieces):
+            self._up.send(piece, now, since=self._last_read + (now - self._last_read) * k / len(pieces))
         self._last_read = now
-        # the board runs to the arrival of the host's bytes with the voltages it held, takes them (a Command applies
-        # from its arrival on), and runs on to now; each frame it sends goes on the wire from when it queued it
-        data = self._up.arrived(now)
-        arrival = min(self._up.last_arrival, now) if data else now
-        self._transmit(self.board.tick_frames(arrival), now)
-        self._transmit([(arrival, self.board.receive(data, arrival))], now)
+        # the board runs to the arrival of each piece of the host's bytes with the voltages it held, takes it (a
+        # Command applies from its arrival on), and runs on to now; each frame it sends goes on the wire from when
+        # it queued it
+        for arrival, piece in self._up.arrivals(now):
+            arrival = min(arrival, now)
+            self._transmit(self.board.tick_frames(arrival), now)
+            self._transmit([(arrival, self.board.receive(piece, arrival))], now)
         self._transmit(self.board.tick_frames(now), now)
         out = self._unwritten + self._down.arrived(now)
         if out:
