@@ -274,6 +274,47 @@ def test_hold_at_start_holds_the_first_measured_angle_until_a_reference():
     assert idle.step(0.0, 0.40, 0.0) is None and idle.step(0.005, 0.39, 0.005) is None
 
 
+@pytest.mark.parametrize("engage_speed", [0.5, 2.0, 0.0])
+def test_leaving_a_hold_the_target_ramps_to_the_reference_at_the_engage_speed(engage_speed):
+    """The arm sank to 0.86 rad before the first reference (home, 0.566 rad): with the P term alone (the command is
+    kp times the target's error), the target goes from the held angle to the reference by engage_speed * 5 ms a
+    step, then is the reference; engage_speed 0 takes it at once. After a reference timeout, the hold is left the
+    same way.
+    """
+    from hexa_control.motor_controller import MotorController
+
+    values = {"motor_index": 1, "kp": 10.0, "ki": 0.0, "kd": 0.0, "kff": 0.0, "engage_speed": engage_speed,
+              "input_timeout": 0.1}
+    ctrl = MotorController.from_values(values, load_motors())
+    ctrl.step(0.0, 0.86, 0.0)   # holding 0.86 rad
+    times = 0.005 * np.arange(1, 200)
+    targets = []
+    for t in times:   # the reference comes with each measurement
+        ctrl.set_reference(0.566, 0.0, t, t)
+        targets.append(ctrl.step(t, 0.86, t) / 10.0 + 0.86)
+    ramp = np.maximum(0.86 - engage_speed * times, 0.566) if engage_speed else np.full(times.size, 0.566)
+    np.testing.assert_allclose(targets, ramp, atol=1e-12)
+    # the reference times out (0.1 s): held at 0.70 rad, then a fresh one at 0.566 is met by the ramp again
+    held = ctrl.step(1.2, 0.70, 1.2) / 10.0 + 0.70
+    assert held == pytest.approx(0.70, abs=1e-12)
+    ctrl.set_reference(0.566, 0.0, 1.2, 1.2)
+    first = ctrl.step(1.205, 0.70, 1.205) / 10.0 + 0.70
+    assert first == pytest.approx(max(0.70 - engage_speed * 0.005, 0.566) if engage_speed else 0.566, abs=1e-12)
+
+
+def test_a_reference_within_one_ramp_step_of_the_hold_is_taken_at_once():
+    """Starting at the reference (the sim graph's start), the loop computes what it would without the ramp."""
+    from hexa_control.motor_controller import MotorController
+
+    values = {"motor_index": 1}
+    ramped, plain = (MotorController.from_values(values | {"engage_speed": v}, load_motors()) for v in (0.5, 0.0))
+    for ctrl in (ramped, plain):
+        ctrl.step(0.0, 0.5660, 0.0)
+        ctrl.set_reference(0.5668, 0.001, 0.0, 0.0)
+    out = [[ctrl.step(t, 0.5660 + 0.01 * t, t) for t in 0.005 * np.arange(1, 50)] for ctrl in (ramped, plain)]
+    assert out[0] == out[1]
+
+
 @pytest.mark.parametrize("cutoff", [5.0, 50.0])
 def test_the_measured_velocity_low_pass_has_the_derivative_cutoff(cutoff):
     """A 1 rad/s ramp of the measurement from rest, kd alone (u = -kd theta_dot_f): theta_dot_f follows the first-

@@ -13,6 +13,12 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   applies 0 V). A fresh reference takes over again;
 * **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
   velocity (at most ``input_timeout`` ahead);
+* **engagement**: leaving a hold for a fresh reference, the target goes from the held angle to the reference at
+  ``engage_speed`` (with that speed as its feedforward velocity) until it meets it, then follows it. Unpowered
+  before the graph runs, the hw robot's arms sink 0.3 rad below home; taken as a step at the link's gains, the
+  first reference swung them up to 1.9 rad peak-to-peak at 12 V (the board emulator's PyBullet robot, hw graph
+  start-up). A reference within one period's ramp of the hold is taken at once, so a start at the reference
+  (the sim graph's) computes what it would without the ramp;
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
   starts the loop afresh.
 
@@ -21,6 +27,7 @@ or simulated time in lockstep, where it equals the tick's stamp).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from hexa_description import Motors
@@ -70,6 +77,7 @@ class MotorController:
         self.status = "waiting for a reference"
         self._start_angle: float | None = None
         self._held: float | None = None           # the angle held since the reference timed out [rad]
+        self._engaging: float | None = None       # the ramp's angle, from the last hold to the reference [rad]
         self._last_time: float | None = None      # stamp of the last measurement used [s]
 
     @staticmethod
@@ -132,7 +140,18 @@ class MotorController:
         else:
             dt = t - prev
         target = extrapolate(reference.position, reference.velocity, reference.stamp, t, params.input_timeout)
-        self.command = self.loop.update(t, target, measurement, dt, reference.velocity)
+        velocity = reference.velocity
+        if timed_out or self.reference is None:
+            self._engaging = target   # holding: a fresh reference is met from here
+        elif self._engaging is not None:
+            step = params.engage_speed * dt
+            gap = target - self._engaging
+            if abs(gap) <= step or params.engage_speed == 0.0:
+                self._engaging = None
+            else:
+                self._engaging += math.copysign(step, gap)
+                target, velocity = self._engaging, math.copysign(params.engage_speed, gap)
+        self.command = self.loop.update(t, target, measurement, dt, velocity)
         self.status = TIMED_OUT if timed_out else "tracking" if self.reference is not None else HOLDING
         self.commanded_at = now
         return self.command

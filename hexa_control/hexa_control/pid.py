@@ -41,6 +41,10 @@ class PidParams:
                           low=1.0, high=2000.0)
     input_timeout: float = spec(0.5, "hold the angle measured when the reference is older than this [s]",
                                     low=0.001, high=60.0)
+    engage_speed: float = spec(0.5, "leaving a hold (at start, or after a reference timeout), the target goes from "
+                                    "the held angle to the reference at most this fast [rad/s]: an arm that sank "
+                                    "unpowered meets its first reference by a ramp, not a step; 0: at once",
+                               low=0.0, high=100.0)
 
     def __post_init__(self) -> None:
         if self.voltage_limit <= 0.0:
