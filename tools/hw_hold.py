@@ -3,8 +3,9 @@
 graph on its tty with the helix held back (the trajectory's start_delay past the run), records /joint_states and the
 board's applied voltages (/hexa_bridge/applied_voltage) over DDS, and prints per 2 s window: the states received,
 each arm's peak-to-peak angle [mrad], each motor's largest |V| and the voltages' standard deviation [V]; then the
-emulator's watchdog trips and, when it exited by itself, why. It shows whether a host keeps the hw loop: on a host
-that cannot, the board's watchdog trips and the arms swing (docs/testing.md, On the slow machine kind).
+emulator's watchdog trips, when it exited by itself why, and what the bridge logged of the trips and its stalls. It
+shows whether a host keeps the hw loop: on a host that cannot, the board's watchdog trips and the arms swing
+(docs/testing.md, On the slow machine kind).
 """
 from __future__ import annotations
 
@@ -37,7 +38,8 @@ def main(argv: list[str]) -> int:
                          {"hexa_trajectory": {"start_delay": args.seconds + 30.0}})
         probe = Probe({names.JOINT_STATES: JointState, names.BRIDGE_VOLTAGE: JointState})
         try:
-            launcher = Launcher(graph, echo=lambda line: None).start()
+            lines: list[str] = []
+            launcher = Launcher(graph, echo=lines.append).start()
             t0 = time.monotonic()
             try:
                 time.sleep(args.seconds)
@@ -64,6 +66,12 @@ def main(argv: list[str]) -> int:
         print("  ".join(row))
     trips = [line for _, line in emulator.lines if line.startswith("watchdog")]
     print(f"the board's watchdog tripped {len(trips)} times" + (f"; the emulator exited: {failure}" if failure else ""))
+    for line in trips:
+        print(f"  {line}")
+    print("the bridge on them:")
+    for line in lines:
+        if line.startswith("[hexa_bridge]") and ("watchdog" in line or "stalled" in line):
+            print(f"  {line}")
     return 0
 
 
