@@ -255,6 +255,18 @@ def test_without_hold_on_timeout_a_timed_out_reference_stops_the_commands():
     ctrl.set_reference(0.5, 0.0, 0.0, 0.0)
     assert ctrl.step(0.005, 0.5, 0.005) is not None
     assert ctrl.step(0.2, 0.52, 0.2) is None and "not commanding" in ctrl.status
+    # the arm sank unpowered to 0.80 rad: a fresh reference (0.5 rad) is met by the ramp from there (engage_speed
+    # 0.5 rad/s: 2.5 mrad a period), not as a step; with the P term alone, the command is kp times the target's error
+    p_only = MotorController.from_values({"motor_index": 1, "input_timeout": 0.1, "hold_on_timeout": False,
+                                          "kp": 10.0, "ki": 0.0, "kd": 0.0, "kff": 0.0}, load_motors())
+    p_only.set_reference(0.5, 0.0, 0.0, 0.0)
+    p_only.step(0.005, 0.5, 0.005)
+    assert p_only.step(0.2, 0.52, 0.2) is None
+    targets = []
+    for t in (0.300, 0.305, 0.310):
+        p_only.set_reference(0.5, 0.0, t, t)
+        targets.append(p_only.step(t, 0.80, t) / 10.0 + 0.80)
+    np.testing.assert_allclose(targets, [0.7975, 0.7950, 0.7925], atol=1e-12)
 
 
 def test_hold_at_start_holds_the_first_measured_angle_until_a_reference():

@@ -13,12 +13,12 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   applies 0 V). A fresh reference takes over again;
 * **extrapolation**: the reference, which may come slower than the measurements, is carried to t with its
   velocity (at most ``input_timeout`` ahead);
-* **engagement**: leaving a hold for a fresh reference, the target goes from the held angle to the reference at
-  ``engage_speed`` (with that speed as its feedforward velocity) until it meets it, then follows it. Unpowered
-  before the graph runs, the hw robot's arms sink 0.3 rad below home; taken as a step at the link's gains, the
-  first reference swung them up to 1.9 rad peak-to-peak at 12 V (the board emulator's PyBullet robot, hw graph
-  start-up). A reference within one period's ramp of the hold is taken at once, so a start at the reference
-  (the sim graph's) computes what it would without the ramp;
+* **engagement**: leaving a hold (or a timeout without one) for a fresh reference, the target goes from the held
+  (last measured) angle to the reference at ``engage_speed`` (with that speed as its feedforward velocity) until
+  it meets it, then follows it. Unpowered before the graph runs, the hw robot's arms sink 0.3 rad below home;
+  taken as a step at the link's gains, the first reference swung them up to 1.9 rad peak-to-peak at 12 V (the
+  board emulator's PyBullet robot, hw graph start-up). A reference within one period's ramp of the hold is taken
+  at once, so a start at the reference (the sim graph's) computes what it would without the ramp;
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
   starts the loop afresh.
 
@@ -78,6 +78,7 @@ class MotorController:
         self._start_angle: float | None = None
         self._held: float | None = None           # the angle held since the reference timed out [rad]
         self._engaging: float | None = None       # the ramp's angle, from the last hold to the reference [rad]
+        self._engage_from_measurement = False     # not commanding since the reference timed out: ramp from the arm
         self._last_time: float | None = None      # stamp of the last measurement used [s]
 
     @staticmethod
@@ -126,6 +127,7 @@ class MotorController:
         if timed_out and not self.hold_on_timeout:
             self.status = "reference timed out: not commanding"
             self._last_time = None
+            self._engage_from_measurement = True   # the arm sinks meanwhile: a fresh reference is met from where it is
             return None
         if timed_out:
             if self._held is None:
@@ -143,18 +145,26 @@ class MotorController:
         velocity = reference.velocity
         if timed_out or self.reference is None:
             self._engaging = target   # holding: a fresh reference is met from here
-        elif self._engaging is not None:
-            step = params.engage_speed * dt
-            gap = target - self._engaging
-            if abs(gap) <= step or params.engage_speed == 0.0:
-                self._engaging = None
-            else:
-                self._engaging += math.copysign(step, gap)
-                target, velocity = self._engaging, math.copysign(params.engage_speed, gap)
+        else:
+            if self._engage_from_measurement:
+                self._engaging, self._engage_from_measurement = measurement, False
+            self._engaging, target, velocity = self._engage(target, velocity, dt, params.engage_speed)
         self.command = self.loop.update(t, target, measurement, dt, velocity)
         self.status = TIMED_OUT if timed_out else "tracking" if self.reference is not None else HOLDING
         self.commanded_at = now
         return self.command
+
+    def _engage(self, target: float, velocity: float, dt: float, speed: float) -> tuple[float | None, float, float]:
+        """(the ramp's next angle or None once it met the reference, the loop's target, its velocity): the ramp
+        moves ``speed * dt`` [rad] toward ``target``; within that of it, or at speed 0, it is done.
+        """
+        if self._engaging is None:
+            return None, target, velocity
+        gap = target - self._engaging
+        if abs(gap) <= speed * dt or speed == 0.0:
+            return None, target, velocity
+        ramp = self._engaging + math.copysign(speed * dt, gap)
+        return ramp, ramp, math.copysign(speed, gap)
 
     def silent_for(self, now: float) -> float:
         """Seconds since the last command was computed (inf before the first)."""
