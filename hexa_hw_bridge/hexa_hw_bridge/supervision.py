@@ -135,6 +135,7 @@ class LinkSupervisor:
         self.faults = 0
         self.reconnects = self.watchdog_trips = self.reboots = 0
         self._stalls: list[float] = []   # [s] when this bridge's stalls ended, since the last e-stop release
+        self.host_stalls = 0   # this bridge's stalls since it started
         self.stall_estop = False   # too many stalls: the board is e-stopped until estop_reset
         self.silences = self.ft_silences = 0   # times the board (the F/T sensor) went silent
         self._board_clock = BoardClock()
@@ -234,7 +235,7 @@ class LinkSupervisor:
         self.disconnect("shut down")
 
     def enable(self, now: float) -> bool:
-        """Send Enable; False without a link. After too many watchdog trips nothing is sent (the board stays off,
+        """Send Enable; False without a link. After ``host_stall_limit`` stalls nothing is sent (the board stays off,
         also after a reboot, which forgets its e-stop) until :meth:`estop_reset`, as an e-stopped board ignores Enable.
         """
         self._last_enable = now
@@ -364,8 +365,8 @@ class LinkSupervisor:
         self.ft_silent = ft_silent
 
     def _on_faults(self, faults: int, now: float) -> None:
-        """Count and report a watchdog trip; while active and not e-stopped by the trips, enable a board that says
-        it is off (the trip, or an Enable lost on the wire), at most every ENABLE_RETRY.
+        """Count and report a watchdog trip; while active and not e-stopped by this bridge's stalls, enable a board
+        that says it is off (the trip, or an Enable lost on the wire), at most every ENABLE_RETRY.
         """
         if faults & p.FaultFlags.WATCHDOG and not self.faults & p.FaultFlags.WATCHDOG and self.want_active:
             # the board switched the motors off because our frames stopped for its watchdog time (this process
@@ -389,6 +390,7 @@ class LinkSupervisor:
         ``host_stall_window`` e-stops the board (and no Enable follows) until :meth:`estop_reset`.
         """
         limit, window = self.params.host_stall_limit, self.params.host_stall_window
+        self.host_stalls += 1
         self._stalls = [t for t in self._stalls if now - t < window] + [now]
         if limit and len(self._stalls) >= limit and not self.stall_estop:
             self.stall_estop = True
@@ -443,7 +445,7 @@ class LinkSupervisor:
         return ok, message
 
     def estop_reset(self, now: float) -> tuple[bool, str]:
-        """Release the e-stop (the operator's, or the watchdog trips'): EStopReset and Enable."""
+        """Release the e-stop (the operator's, or this bridge's after its stalls): EStopReset and Enable."""
         stall_estop, self.stall_estop = self.stall_estop, False
         ok = self.send(p.EStopReset()) and self.enable(now)
         if ok:
@@ -459,7 +461,8 @@ class LinkSupervisor:
     def diagnostics(self, now: float) -> tuple[str, str, dict]:
         """(level 'ok' | 'warning' | 'error', message, values) of the link, the board and the F/T sensor."""
         values = {"port": self.params.port, "baud": self.params.baud, "reconnects": self.reconnects,
-                  "watchdog_trips": self.watchdog_trips, "reboots": self.reboots, "silences": self.silences,
+                  "watchdog_trips": self.watchdog_trips, "host_stalls": self.host_stalls, "reboots": self.reboots,
+                  "silences": self.silences,
                   "ft_silences": self.ft_silences,
                   "dropped_messages": self.dropped, "faults": f"{self.faults:#06x}"}
         level, message = self.level, self.message
