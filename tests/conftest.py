@@ -113,7 +113,7 @@ def pytest_terminal_summary(terminalreporter):
         for line in lines:
             terminalreporter.write_line(line)
     speed = f"host speed: a pure-Python reference loop took {terminalreporter.config.stash[_SPEED]:.1f} ms " \
-            f"(docs/testing.md: 20-37 ms on the project's VMs)"
+            f"(docs/testing.md: 16-18 ms on an idle 2-core AMD EPYC VM, 29-37 ms there beside a running graph)"
     terminalreporter.write_line(speed)
     path = os.environ.get("HEXA_TEST_SUMMARY")
     if path:
