@@ -84,7 +84,7 @@ def pytest_runtest_call(item):
 
 
 def host_speed() -> float:
-    """A fixed pure-Python workload's best time of five [ms]: a figure of the host's single-core speed beside the
+    """A fixed pure-Python workload's best time of ten [ms]: a figure of the host's single-core speed beside the
     graph tests' results (a timing-bound test's failure means little on a host several times slower).
     """
     def once() -> float:
@@ -92,18 +92,22 @@ def host_speed() -> float:
         for i in range(300_000):
             total += i * i
         return time.perf_counter() - start
-    return 1e3 * min(once() for _ in range(5))
+    return 1e3 * min(once() for _ in range(10))
 
 
 def pytest_sessionstart(session):
-    session.config.stash[_SPEED] = host_speed()
+    if not worker:   # the run's own process (an xdist worker reports through it)
+        session.config.stash[_SPEED] = host_speed()
 
 
 def pytest_terminal_summary(terminalreporter):
     """The graph tests' CPU figures (pytest_runtest_call above), one line each, after the session, and the host's
     speed; the same lines, with each failure's reason, are appended to the file ``$HEXA_TEST_SUMMARY`` names (the
-    Makefile prints it after both passes, where a CI log's tail shows it).
+    Makefile prints it after both passes, where a CI log's tail shows it). Only in the run's own process: an xdist
+    worker reports through it.
     """
+    if worker:
+        return
     rows = [(r.nodeid, dict(r.user_properties), r.outcome) for stats in terminalreporter.stats.values()
             for r in stats if getattr(r, "when", None) == "call" and "cpu_steal" in dict(r.user_properties)]
     lines = [f"{props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  {outcome:7s} {nodeid}"
