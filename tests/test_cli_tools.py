@@ -5,6 +5,8 @@ dispatcher on its own fresh node, as from a shell, and has to discover them firs
 """
 from __future__ import annotations
 
+import subprocess
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -86,7 +88,27 @@ def test_echo_prints_count_messages_as_yaml(talker, hexa):
     docs = [yaml.safe_load(d) for d in out.split("---\n") if d.strip()]
     assert code == 0 and len(docs) == 3
     data = [d["data"] for d in docs]
-    assert all(isinstance(v, float) for v in data) and data == sorted(data) and len(set(data)) == 3
+    # three consecutive messages of the talker's 0.5 k (reliable, depth 10: none skipped)
+    assert all(v % 0.5 == 0.0 for v in data) and [data[1] - data[0], data[2] - data[1]] == [0.5, 0.5], data
+
+
+def test_echo_into_a_closed_pipe_stops_without_a_traceback(talker):
+    """``hexa topic echo /test/x | head -n 2``: once the reader has gone, the command ends (exit 1) and prints no
+    traceback.
+    """
+    proc = subprocess.Popen([sys.executable, "-m", "hexa_cli.main", "topic", "echo", "/test/x", "--timeout",
+                             str(DISCOVERY)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        first = proc.stdout.readline()
+        proc.stdout.close()
+        err = proc.stderr.read()
+        code = proc.wait(timeout=DISCOVERY)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert first.startswith("data: "), first
+    assert code == 1 and "Traceback" not in err and "BrokenPipe" not in err, (code, err)
 
 
 def test_echo_joint_state_nested_fields(talker, hexa):

@@ -7,6 +7,7 @@ a Trigger service; a lifecycle node); each command runs through the ``hexa`` dis
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterator
 
 import pytest
@@ -17,7 +18,7 @@ from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from hexa_cli._ros import RosSession, ros_session
+from hexa_cli._ros import DISCOVERY_TIMEOUT, LISTING_QUIET, RosSession, ros_session
 from hexa_cli.graph import GraphError
 from hexa_cli.launch import launch_file_graph
 from hexa_cli.main import main as hexa_main
@@ -71,6 +72,24 @@ def graph() -> Iterator[tuple[RosSession, Managed, list]]:
         session.stop_thread()
         session.executor.remove_node(managed)
         managed.destroy_node()
+
+
+def test_a_listing_waits_until_the_graph_has_settled():
+    """What the list commands print: the listing once it has not changed for LISTING_QUIET, even when discovery
+    brings its entries in steps a second apart (a running graph answers a new participant so); an unchanging one
+    after ``--spin-time``, or LISTING_QUIET when that is shorter.
+    """
+    with ros_session("settle") as session:
+        t0 = time.monotonic()
+        steps = lambda: sorted(n for n, at in (("a", 0.0), ("b", 1.0), ("c", 2.2)) if time.monotonic() - t0 >= at)
+        assert session.spin_until_settled(steps, minimum=0.5) == ["a", "b", "c"]
+        assert 2.2 + LISTING_QUIET <= time.monotonic() - t0 <= DISCOVERY_TIMEOUT + 1.0
+        t1 = time.monotonic()
+        assert session.spin_until_settled(lambda: ["a"], minimum=2.0) == ["a"]
+        assert 2.0 <= time.monotonic() - t1 <= DISCOVERY_TIMEOUT + 1.0
+        t2 = time.monotonic()
+        session.spin_until_settled(lambda: ["a"], minimum=0.1)
+        assert LISTING_QUIET <= time.monotonic() - t2 <= DISCOVERY_TIMEOUT + 1.0
 
 
 def test_node_list_and_info(graph, hexa):

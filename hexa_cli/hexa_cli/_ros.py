@@ -27,11 +27,15 @@ from rclpy.signals import SignalHandlerOptions
 __all__ = ["RosSession", "ros_session", "absolute_name", "topic_types", "wait_for_topic_type", "import_message",
            "import_interface", "offered_qos", "compatible_qos", "stop_on_signals", "cli_errors", "call",
            "node_names", "wait_for_node", "service_types", "wait_for_service_type", "discovery_timeout_option",
-           "print_listing", "DISCOVERY_TIMEOUT", "CALL_TIMEOUT"]
+           "print_listing", "spin_time_option", "DISCOVERY_TIMEOUT", "CALL_TIMEOUT", "LISTING_QUIET"]
 
 #: Default time [s] to wait for a topic, node or service to show up in the graph.
 DISCOVERY_TIMEOUT = 5.0
 _SPIN_PERIOD = 0.05  # [s] longest a spin loop sleeps before re-checking its condition
+#: [s] A listing of the graph (nodes, topics, services) is taken as complete once it has not changed for this long.
+#: There is no daemon: each call is a new participant, and a running graph's participants answer it at their own
+#: next announcements, so what it sees grows in steps that can come a second or more apart.
+LISTING_QUIET = 1.5
 # A request can go unanswered when the remote service has not yet matched our response reader (Fast DDS then
 # warns "client will not receive response"), so an unanswered request is sent again every _RESEND_PERIOD.
 CALL_TIMEOUT = 5.0   # [s]
@@ -71,6 +75,22 @@ class RosSession:
     def spin_for(self, duration: float) -> None:
         """Spin for ``duration`` [s] (graph discovery, callbacks)."""
         self.spin_until(lambda: False, duration)
+
+    def spin_until_settled(self, listing: Callable[[], Any], minimum: float, quiet: float = LISTING_QUIET,
+                           limit: float = DISCOVERY_TIMEOUT) -> Any:
+        """Spin at least ``minimum`` [s], then until ``listing()`` has not changed for ``quiet`` [s], at most
+        ``max(limit, minimum)`` [s] in all; return its last value (what a list command prints).
+        """
+        self._check_not_threaded()
+        start = time.monotonic()
+        last, changed = listing(), start
+        while (now := time.monotonic()) - start < max(limit, minimum) and (now - start < minimum
+                                                                           or now - changed < quiet):
+            self.executor.spin_once(timeout_sec=_SPIN_PERIOD)
+            current = listing()
+            if current != last:
+                last, changed = current, time.monotonic()
+        return last
 
     def _check_not_threaded(self) -> None:
         if self._thread is not None:
@@ -162,6 +182,13 @@ def discovery_timeout_option(parser, what: str) -> None:
     """Add ``--timeout S``: the longest wait for ``what`` (a node, a topic, a service) to be discovered [s]."""
     parser.add_argument("--timeout", type=float, default=DISCOVERY_TIMEOUT,
                         help=f"longest wait for the {what} to be discovered [s] (default {DISCOVERY_TIMEOUT:g})")
+
+
+def spin_time_option(parser) -> None:
+    """Add ``--spin-time S``, as ros2's list commands take it: the least time to discover the graph [s]."""
+    parser.add_argument("--spin-time", type=float, default=0.5,
+                        help=f"least time to discover the graph [s] (default 0.5); the listing is printed once it has "
+                             f"not changed for {LISTING_QUIET:g} s, at most {DISCOVERY_TIMEOUT:g} s in all")
 
 
 def print_listing(items: dict[str, list[str]], show_types: bool) -> None:

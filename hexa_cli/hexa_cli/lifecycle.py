@@ -18,6 +18,7 @@ from ._ros import (
     discovery_timeout_option,
     ros_session,
     service_types,
+    spin_time_option,
 )
 
 __all__ = ["register"]
@@ -49,8 +50,7 @@ def _transitions(session, node: str, timeout: float) -> list:
 @cli_errors("lifecycle nodes")
 def _nodes(args: argparse.Namespace) -> int:
     with ros_session() as session:
-        session.spin_for(args.spin_time)
-        print("\n".join(_managed(session)))
+        print("\n".join(session.spin_until_settled(lambda: _managed(session), args.spin_time)))
     return 0
 
 
@@ -94,7 +94,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("lifecycle", help="managed nodes: list them, get or change their state")
     verbs = parser.add_subparsers(dest="verb", required=True, metavar="verb")
     p = verbs.add_parser("nodes", help="print the lifecycle nodes in the graph")
-    p.add_argument("--spin-time", type=float, default=0.5, help="time to discover the graph [s] (default 0.5)")
+    spin_time_option(p)
     p.set_defaults(func=_nodes)
     for verb, handler, helptext in (("get", _get, "print a node's state"),
                                     ("list", _list, "print the transitions a node offers now"),

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from importlib.metadata import entry_points
 
@@ -40,7 +41,14 @@ def main(argv: list[str] | None = None) -> int:
         if not (hasattr(args, "arguments") and all(":=" in e for e in extra)):
             parser.error(f"unrecognized arguments: {' '.join(extra)}")
         args.arguments = list(args.arguments) + extra
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except BrokenPipeError:
+        # the reader of the output went away (``hexa topic echo /joint_states | head``): stop without a traceback,
+        # and point stdout at devnull so the interpreter's last flush does not fail too (Python's documented recipe,
+        # signal module, "Note on SIGPIPE")
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._ros import cli_errors, discovery_timeout_option, node_names, ros_session, wait_for_node
+from ._ros import cli_errors, discovery_timeout_option, node_names, ros_session, spin_time_option, wait_for_node
 
 __all__ = ["register"]
 
@@ -11,8 +11,7 @@ __all__ = ["register"]
 @cli_errors("node list")
 def _list(args: argparse.Namespace) -> int:
     with ros_session() as session:
-        session.spin_for(args.spin_time)
-        print("\n".join(node_names(session)))
+        print("\n".join(session.spin_until_settled(lambda: node_names(session), args.spin_time)))
     return 0
 
 
@@ -38,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("node", help="list the nodes, or show one node's topics and services")
     verbs = parser.add_subparsers(dest="verb", required=True, metavar="verb")
     p = verbs.add_parser("list", help="print the nodes in the graph")
-    p.add_argument("--spin-time", type=float, default=0.5, help="time to discover the graph [s] (default 0.5)")
+    spin_time_option(p)
     p.set_defaults(func=_list)
     p = verbs.add_parser("info", help="print a node's subscribers, publishers, service servers and clients")
     p.add_argument("node", help="node name, e.g. /motor_1_pid")

@@ -19,6 +19,7 @@ from ._ros import (
     print_listing,
     ros_session,
     service_types,
+    spin_time_option,
     wait_for_service_type,
 )
 from .topic import message_to_yaml, set_message_fields
@@ -31,8 +32,8 @@ _MATCH_SETTLE = 0.2   # [s] after the server is seen, for its response writer to
 @cli_errors("service list")
 def _list(args: argparse.Namespace) -> int:
     with ros_session() as session:
-        session.spin_for(args.spin_time)
-        print_listing(service_types(session.node), args.show_types)
+        print_listing(session.spin_until_settled(lambda: service_types(session.node), args.spin_time),
+                      args.show_types)
     return 0
 
 
@@ -73,7 +74,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     verbs = parser.add_subparsers(dest="verb", required=True, metavar="verb")
     p = verbs.add_parser("list", help="print the services in the graph")
     p.add_argument("-t", "--show-types", action="store_true", help="print each service's type too")
-    p.add_argument("--spin-time", type=float, default=0.5, help="time to discover the graph [s] (default 0.5)")
+    spin_time_option(p)
     p.set_defaults(func=_list)
     p = verbs.add_parser("type", help="print a service's type")
     p.add_argument("service")

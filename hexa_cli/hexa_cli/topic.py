@@ -40,6 +40,7 @@ from ._ros import (
     offered_qos,
     print_listing,
     ros_session,
+    spin_time_option,
     stop_on_signals,
     topic_types,
     wait_for_topic_type,
@@ -208,8 +209,7 @@ def rate_statistics(stamps_ns: Sequence[int]) -> RateStats | None:
 @cli_errors("topic list")
 def _list(args: argparse.Namespace) -> int:
     with ros_session() as session:
-        session.spin_for(args.spin_time)
-        print_listing(topic_types(session.node), args.show_types)
+        print_listing(session.spin_until_settled(lambda: topic_types(session.node), args.spin_time), args.show_types)
     return 0
 
 
@@ -334,7 +334,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     p = verbs.add_parser("list", help="print the topics in the graph")
     p.add_argument("-t", "--show-types", action="store_true", help="print each topic's types too")
-    p.add_argument("--spin-time", type=float, default=0.5, help="time to discover the graph [s] (default 0.5)")
+    spin_time_option(p)
     p.set_defaults(func=_list)
 
     p = verbs.add_parser("echo", help="print the messages of a topic as YAML")
