@@ -9,17 +9,17 @@ version or schema is refused, and the error says which); activate enables the mo
 cleanup closes the port. With ``autostart`` it configures and activates itself, retrying with backoff until the
 port appears. A missing reading is never published as a zero: /joint_states (or the wrench) simply stops, and
 /diagnostics says the board (or the F/T sensor) is silent. /diagnostics also carries the link quality (frames/s,
-CRC errors, sequence gaps, round-trip time), the board's state and fault flags. Each Command frame the board
-applied is published on names.BRIDGE_VOLTAGE (JointState effort [V], stamped at its arrival there: see
-hexa_hw_bridge.supervision), as the plant publishes what it applied. Each command topic has one owner
+CRC errors, sequence gaps, round-trip time), the board's state and fault flags. Each Command frame the board applied is
+published on ~/applied_voltage (names.BRIDGE_VOLTAGE under the default name; JointState effort [V], stamped at its
+arrival there: see hexa_hw_bridge.supervision), as the plant publishes what it applied. Each command topic has one owner
 (hexa_msgs_py.ownership): a second publisher latches 0 V on every motor until ~/release_commands. Services:
 ~/estop, ~/estop_reset and ~/zero_ft_sensor (the board tares its F/T sensor, "SET ZERO POINT"; the answer carries
 the offset removed; the call waits for the board's answer, at most TARE_WAIT).
 
 Threads: the serial port is served by a thread of its own that sleeps in select() until bytes arrive or a deadline
 (batch window, keepalive, silence) is due, so a Feedback is published as soon as it is read and the executor
-carries only the command subscriptions, the services and the reconnection timer. (A 1 ms polling timer on the
-executor cost this process a third of a core and missed the board's watchdog on a loaded machine.)
+carries only the command subscriptions, the services and the reconnection timer: the port costs nothing between
+frames, and no polling timer competes with the command callbacks for the GIL.
 """
 from __future__ import annotations
 
@@ -64,7 +64,7 @@ class BridgeNode(LifecycleNode):
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-        self._pub_voltage = self.create_publisher(JointState, names.BRIDGE_VOLTAGE, qos.STATE_QOS)
+        self._pub_voltage = self.create_publisher(JointState, names.OWN_APPLIED_VOLTAGE, qos.STATE_QOS)
         self.commands = CommandSubscriptions(self, self._on_command)
         self.create_service(Trigger, "~/estop", self._estop)
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)

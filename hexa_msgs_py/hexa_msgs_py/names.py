@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 __all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
-           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BRIDGE_VOLTAGE", "BASE_FRAME",
+           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "OWN_APPLIED_VOLTAGE", "APPLIED_VOLTAGE",
+           "BRIDGE_VOLTAGE", "BASE_FRAME",
            "PLATE_FRAME", "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
            "BRIDGE_ZERO_FT_SERVICE", "motor_command"]
 
@@ -18,6 +19,9 @@ POSE_REFERENCE = "/plate/pose_reference"   # geometry_msgs/PoseStamped: x_r, wha
 PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK of /joint_states
 DIAGNOSTICS = "/diagnostics"               # diagnostic_msgs/DiagnosticArray
 CLOCK = "/clock"                           # rosgraph_msgs/Clock, when the plant publishes simulated time
+# What a motor driver (the plant, the bridge) applied: its own topic, sensor_msgs/JointState, effort [V]; resolved
+# under the two drivers' default node names below.
+OWN_APPLIED_VOLTAGE = "~/applied_voltage"
 APPLIED_VOLTAGE = "/hexa_plant/applied_voltage"  # sensor_msgs/JointState, effort = voltage applied [V]
 BRIDGE_VOLTAGE = "/hexa_bridge/applied_voltage"  # sensor_msgs/JointState, effort = voltage the board applied [V]
 # Simulator ground truth, for evaluation only (no controller may subscribe): the true plate pose (frame base_link)

@@ -96,7 +96,7 @@ class PlantNode(Node):
             self._pub_clock = self.create_publisher(Clock, names.CLOCK, qos.LOCKSTEP_CLOCK_QOS if self.lockstep
                                                     else qos.CLOCK_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-        self._pub_applied = self.create_publisher(JointState, names.APPLIED_VOLTAGE, qos.STATE_QOS)
+        self._pub_applied = self.create_publisher(JointState, names.OWN_APPLIED_VOLTAGE, qos.STATE_QOS)
         self.commands = CommandSubscriptions(self, self._on_command)
         self._wrench_every = max(1, int(round(p.publish_rate_hz / p.wrench_rate_hz)))
         self._tick = 0

@@ -1,0 +1,127 @@
+"""The plant node in this process, over real DDS, on the wall clock (motor-model backend): it paces simulated time at
+``real_time_factor``, drops a non-finite motor command without applying it, and owns its ``~/applied_voltage``.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from hexa_msgs_py import names, qos
+from hexa_msgs_py.convert import stamp_to_ns
+from hexa_sim.plant_node import PlantNode
+
+pytestmark = pytest.mark.slow
+
+
+class PlantInProcess:
+    """A motor-model plant node at 200 Hz on the wall clock and a listener in one executor; ``spin(seconds)``."""
+
+    def __init__(self, *args: str) -> None:
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = PlantNode(cli_args=["--ros-args", "-p", "backend:=motor_model", "-p", "clock:=wall",
+                                        "-p", "publish_rate_hz:=200.0", *args], context=self.context)
+        self.listener = Node("plant_listener", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        for node in (self.node, self.listener):
+            self.executor.add_node(node)
+
+    def subscribe(self, msg_type, topic: str, profile) -> list:
+        """(wall time [s], message) pairs as they arrive."""
+        got: list = []
+        self.listener.create_subscription(msg_type, topic, lambda m: got.append((time.monotonic(), m)), profile)
+        return got
+
+    def spin(self, seconds: float, each=None) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.002)
+            if each is not None:
+                each()
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.listener.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+@pytest.mark.parametrize("factor", [0.5, 2.0])
+def test_real_time_factor_paces_simulated_time(factor):
+    """/clock advances ``factor`` simulated seconds per wall second, judged over 3 s after a 1 s start, within 3 %
+    (the pacing keeps absolute deadlines, so a late tick does not shift the ones after it).
+    """
+    plant = PlantInProcess("-p", "publish_clock:=true", "-p", f"real_time_factor:={factor}")
+    try:
+        clock = plant.subscribe(Clock, names.CLOCK, qos.CLOCK_QOS)
+        plant.spin(4.0)
+    finally:
+        plant.close()
+    window = [(t, stamp_to_ns(m.clock) * 1e-9) for t, m in clock if t >= clock[0][0] + 1.0]
+    (t0, s0), (t1, s1) = window[0], window[-1]
+    assert t1 - t0 >= 2.5, (t0, t1)
+    assert (s1 - s0) / (t1 - t0) == pytest.approx(factor, rel=0.03), ((s1 - s0), (t1 - t0))
+
+
+def test_a_non_finite_command_is_dropped_and_changes_nothing():
+    """Valid 1.5 V and NaN / inf commands to motor 1, alternating: the applied voltage is 1.5 V in every report
+    once the first valid command has arrived (never the NaN, never 0 V), the joint states stay finite, and the
+    diagnostics count the dropped commands, with the reason.
+    """
+    plant = PlantInProcess("-p", "input_timeout:=0.1")
+    applied = plant.subscribe(JointState, "/hexa_plant/applied_voltage", qos.STATE_QOS)
+    states = plant.subscribe(JointState, names.JOINT_STATES, qos.STATE_QOS)
+    status = plant.subscribe(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
+    command = plant.listener.create_publisher(JointState, "/motor_1/command", qos.COMMAND_QOS)
+    sent = {"valid": 0, "bad": 0}
+    next_send = [time.monotonic()]
+
+    def send() -> None:
+        if time.monotonic() < next_send[0]:
+            return
+        next_send[0] += 0.01
+        bad = sent["valid"] > 0 and (sent["valid"] + sent["bad"]) % 2 == 1
+        value = (math.nan if sent["bad"] % 2 == 0 else math.inf) if bad else 1.5
+        command.publish(JointState(name=[names.JOINT_NAMES[0]], effort=[value]))
+        sent["bad" if bad else "valid"] += 1
+
+    try:
+        plant.spin(0.5)   # discovery
+        applied.clear()
+        plant.spin(2.5, send)
+        plant.spin(1.1)   # the next per-second diagnostics
+    finally:
+        plant.close()
+    assert sent["bad"] >= 100, sent
+    first = next(i for i, (_, m) in enumerate(applied) if m.effort[0] != 0.0)
+    tail = [m.effort[0] for _, m in applied[first:] if _ < next_send[0] - 0.05]
+    # ~/applied_voltage comes at wrench_rate_hz (100 Hz) on the wall clock: about 240 in the 2.4 s judged
+    assert len(tail) >= 200 and set(tail) == {1.5}, (len(tail), sorted(set(tail)))
+    assert all(math.isfinite(v) for _, m in states for v in [*m.position, *m.velocity])
+    values = [{v.key: v.value for v in s.values} for _, d in status for s in d.status if s.name == "/hexa_plant"]
+    # each drop counted is a bad message; a few of them may never reach the plant: this one executor runs the
+    # plant's 800 Hz pacing timer and the sender, which then sends in bursts into a reader of depth 10 (142 of 150)
+    dropped = int(values[-1]["dropped_messages"])
+    assert 0.9 * sent["bad"] <= dropped <= sent["bad"], (values[-1], sent)
+    assert values[-1]["dropped_by_input"] == f"motor command: {dropped}", values[-1]
+    assert "finite" in values[-1]["last_dropped"], values[-1]
+
+
+def test_the_applied_voltage_is_the_nodes_own_topic():
+    """Renamed, the plant publishes its applied voltage under its own name (``~/applied_voltage``)."""
+    plant = PlantInProcess("-r", "__node:=plant_b")
+    try:
+        plant.spin(1.0)
+        topics = dict(plant.listener.get_topic_names_and_types())
+    finally:
+        plant.close()
+    assert topics.get("/plant_b/applied_voltage") == ["sensor_msgs/msg/JointState"], sorted(topics)
+    assert "/hexa_plant/applied_voltage" not in topics
