@@ -260,6 +260,32 @@ def test_play_loop_starts_again_until_stopped(recorded, sink):
     assert received[:2 * N] == sent + sent and received[2 * N:] == sent[:len(received) - 2 * N]
 
 
+def test_play_command_loops_until_sigint(recorded, sink):
+    """``hexa bag play --loop`` from a shell: the bag again and again, in order, until Ctrl-C, then exit 0 with
+    the count of what it published.
+    """
+    _, got = sink
+    proc = subprocess.Popen([*HEXA, "bag", "play", str(recorded[0]), "--loop", "--rate", "4", "--topics", "bag/x",
+                             "--wait-for-subscribers", str(DISCOVERY)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        assert wait_until(lambda: len(got["/bag/x"]) >= 2 * N + N // 2, 60.0) is not None, len(got["/bag/x"])
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err
+    published = int(out.split("/bag/x: ")[1].split()[0])
+    assert published >= 2 * N + N // 2, out
+    assert wait_until(lambda: len(got["/bag/x"]) == published, 5.0) is not None, (len(got["/bag/x"]), published)
+    sent = [raw for _, raw in read_bag(recorded[0])["/bag/x"]]
+    received = [raw for _, raw in got["/bag/x"]]
+    passes = len(received) // N
+    assert received[:passes * N] == sent * passes and received[passes * N:] == sent[:len(received) - passes * N]
+
+
 def test_play_errors(recorded):
     with pytest.raises(ValueError, match=r"topics /nope are not in .*; the bag has: /bag/joint_states, /bag/x"):
         play_bag(recorded[0], topics=["/nope"])
@@ -318,7 +344,7 @@ def test_recorder_refuses_bad_arguments(tmp_path):
 @pytest.mark.slow
 def test_record_command_stops_on_sigint_and_closes_the_bag(source, tmp_path):
     path = tmp_path / "cli"
-    proc = subprocess.Popen([*HEXA, "bag", "record", "-o", str(path), "/bag/x", "--storage", "mcap"],
+    proc = subprocess.Popen([*HEXA, "bag", "record", "-o", str(path), "/bag/x"],   # MCAP by default, as Jazzy
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         # the tap and the recorder; the recorder subscribed after discovering our writer, so it is matched too

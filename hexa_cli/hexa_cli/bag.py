@@ -119,7 +119,7 @@ class BagRecorder:
     """
 
     def __init__(self, path: str | Path, topics: Sequence[str] = (), *, all_topics: bool = False,
-                 storage: str = "sqlite3", typestore: Typestore | None = None) -> None:
+                 storage: str = "mcap", typestore: Typestore | None = None) -> None:
         if storage not in STORAGES:
             raise ValueError(f"unknown storage {storage!r}: allowed are {', '.join(STORAGES)}")
         if not topics and not all_topics:
