@@ -11,7 +11,7 @@ import pytest
 
 from hexa_hw_bridge import protocol as p
 from hexa_hw_bridge.board import BoardConfig
-from hexa_hw_bridge.emulator import Emulator, EmulatorParams, LinkFaults, Uart, frames_in
+from hexa_hw_bridge.emulator import Emulator, EmulatorConfig, LinkFaults, Uart, frames_in
 from hexa_hw_bridge.emulator_process import EmulatorProcess
 
 
@@ -80,7 +80,7 @@ def test_frames_queued_by_the_board_while_the_loop_slept_left_on_time(tmp_path):
     the loop wakes (3.8 ms each at 115200 baud; the third ends at 13.8 ms). Queued when the loop woke, only the
     first would be, and the line's capacity would be lost to the stall.
     """
-    emulator = Emulator(EmulatorParams(link=tmp_path / "tty", board=BoardConfig(watchdog=5.0)))
+    emulator = Emulator(EmulatorConfig(link=tmp_path / "tty", board=BoardConfig(watchdog=5.0)))
     host = os.open(tmp_path / "tty", os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
     try:
         boot = emulator.board.boot
@@ -112,7 +112,7 @@ def test_a_stall_of_the_emulator_is_no_watchdog_trip_but_a_silent_host_is(tmp_pa
     Taken all at the last one's arrival, the frames left a 64 ms gap before the wake. A host that wrote nothing over
     the 100 ms, with the loop running every millisecond, trips it.
     """
-    emulator = Emulator(EmulatorParams(link=tmp_path / "tty"))
+    emulator = Emulator(EmulatorConfig(link=tmp_path / "tty"))
     host = os.open(tmp_path / "tty", os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
     try:
         now = emulator.board.boot

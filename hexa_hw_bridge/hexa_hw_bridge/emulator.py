@@ -39,7 +39,7 @@ from . import protocol as p
 from .board import Board, BoardConfig
 from .realtime import set_fifo
 
-__all__ = ["LinkFaults", "Uart", "frames_in", "PtyLink", "EmulatorParams", "Emulator", "plant_params", "main"]
+__all__ = ["LinkFaults", "Uart", "frames_in", "PtyLink", "EmulatorConfig", "Emulator", "plant_params", "main"]
 
 LOOP_PERIOD = 0.0005  # [s]
 ESTOP_WATCH = 2.0     # [s] after an e-stop, the robot's true contact force is watched this long
@@ -155,7 +155,7 @@ class PtyLink:
 
 
 @dataclass(frozen=True)
-class EmulatorParams:
+class EmulatorConfig:
     link: Path
     baud: int = 115200
     bit_error_rate: float = 0.0
@@ -189,7 +189,7 @@ class _EstopWatch:
 class Emulator:
     """The loop: bytes in (throttled, faulted) -> board -> bytes out (faulted, throttled)."""
 
-    def __init__(self, params: EmulatorParams) -> None:
+    def __init__(self, params: EmulatorConfig) -> None:
         self.params = params
         plant = params.plant.make_plant(load_motors())   # at the home pose, after 1 ms at 0 V
         now = time.monotonic()
@@ -363,7 +363,7 @@ def main(argv: list[str] | None = None) -> None:
         plant = plant_params(board, {name: getattr(args, name) for name in PLANT_OPTIONS} | {"backend": args.plant})
     except ValueError as err:
         parser.error(str(err))
-    emulator = Emulator(EmulatorParams(
+    emulator = Emulator(EmulatorConfig(
         link=args.link, baud=args.baud, bit_error_rate=args.bit_error_rate, drop_rate=args.drop_rate, seed=args.seed,
         freeze_seconds=args.freeze_seconds, unplug_seconds=args.unplug_seconds, ft_off_seconds=args.ft_off_seconds,
         board=board, plant=plant))
