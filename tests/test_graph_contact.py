@@ -1,4 +1,4 @@
-"""The hybrid supervisor in the sim graph on the PyBullet plant over real DDS (issue: impedance, ILC, hybrid):
+"""The hybrid supervisor in the sim graph on the PyBullet plant over real DDS:
 one learning trial through the graph agrees with the same trial in-process; the supervisor's services (tare
 forwarding, learning, collision latch and reset) and its live, validated parameters.
 """

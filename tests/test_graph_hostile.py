@@ -242,10 +242,11 @@ def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
     out = fuzz(graph, names.TRUE_PLATE_POSE, settled_within=1e-4)
     assert_nothing_taken(out)
     # the robot did not move because of it: the plate's true pose stayed within the hold's band (each arm within an
-    # encoder count: 2.0 mm, 25 mrad at home). Before each node logged a line at start-up, the first dropped message
-    # stalled each PID's process for 100-250 ms (rclpy's first log line scans every loaded module), the plant's
-    # command timeout gave its arm 0 V, and the plate moved 0.3-22 mm, 3-190 mrad (0.03-0.1 mm in the quiet window
-    # just before); with the line, 0.1-0.2 mm. The quiet window and the command-timeout ticks are printed beside it.
+    # encoder count: 2.0 mm, 25 mrad at home). Each node logs a line at start-up, because rclpy's first log line
+    # scans every loaded module: logged at the first dropped message, it stalled each PID's process for 100-250 ms,
+    # the plant's command timeout gave its arm 0 V, and the plate moved 0.3-22 mm, 3-190 mrad (0.03-0.1 mm in the
+    # quiet window just before); with the line at start-up, 0.1-0.2 mm. The quiet window and the command-timeout
+    # ticks are printed beside it.
     band = hold_band()
     print(f"plate drift under {sum(out['sent'].values())} hostile messages: {np.round(out['drift'] * 1e3, 3)}; "
           f"without, just before: {np.round(out['quiet_drift'] * 1e3, 3)} (mm, mrad); the hold's band "

@@ -1,5 +1,5 @@
-"""The hw graph (hexa launch hw) on the board emulator's pseudo-terminal, over real DDS and a real tty (issue:
-serial bridge): the closed-loop helix against the motor-model plant, with and without bit errors, and the faults.
+"""The hw graph (hexa launch hw) on the board emulator's pseudo-terminal, over real DDS and a real tty: the
+closed-loop helix against the motor-model plant, with and without bit errors, and the faults.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The position experiment through the node graph (issue: position control): it agrees with the in-process run, and
+"""The position experiment through the node graph: it agrees with the in-process run, and
 the motor PID nodes run the paper's modes, say so in their diagnostics and change mode live.
 """
 from __future__ import annotations

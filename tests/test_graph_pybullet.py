@@ -1,5 +1,5 @@
 """The sim graph on the PyBullet plant over real DDS: F/T sensor and its tare service, ground truth, contact with
-an unknown surface, the reset service, and the helix (issue: PyBullet plant).
+an unknown surface, the reset service, and the helix.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The sim node graph over real DDS: helix tracking, live parameters, faults (issue: node graph)."""
+"""The sim node graph over real DDS: helix tracking, live parameters, faults."""
 from __future__ import annotations
 
 import time

@@ -53,8 +53,8 @@ def test_unknown_graph_and_argument():
 @pytest.mark.parametrize("duration", ["6", "1"])
 def test_hexa_launch_runs_and_stops_cleanly(duration):
     """Every node exits by itself on the launcher's SIGINT, running (6 s) or still starting (1 s: most nodes are
-    importing; when the signal only set a flag there, three nodes were still importing 5 s later and got SIGTERM on
-    the 2-core AMD EPYC VM, 2026-12-21).
+    importing: the signal ends such a node at once, for a flag checked after the imports may come later than the
+    launcher's SIGTERM, 5 s after its SIGINT, on a loaded 2-core host).
     """
     out = subprocess.run([sys.executable, "-m", "hexa_cli.main", "launch", "sim", "--duration", duration],
                          capture_output=True, text=True, timeout=120)
@@ -97,7 +97,7 @@ def test_a_dead_node_is_reported_and_respawned(tmp_path):
 @pytest.mark.parametrize("delay", [0.2, 1.0, 2.5])
 def test_sigint_during_start_up_is_a_clean_exit(delay):
     """A node stopped while it still imports or builds itself (a fresh clone compiles numba kernels first)
-    exits 0, not by KeyboardInterrupt (seen on a clean checkout: exit -2).
+    exits 0, not by KeyboardInterrupt (exit -2).
     """
     proc = subprocess.Popen([sys.executable, "-m", "hexa_cli.entry", "hexa_sim", "plant_node"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

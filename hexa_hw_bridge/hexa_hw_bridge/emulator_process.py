@@ -20,9 +20,10 @@ ERROR_LINES = 20   # the emulator's stderr lines kept: a Python traceback's end
 class EmulatorProcess:
     """hexa_board_emulator on ``link`` with ``args``; its stdout lines, as (monotonic receive time, text), and the
     last lines of its stderr (``errors``, also written to this process's stderr as they come).
-    ``realtime``: at SCHED_FIFO, for runs that time the board itself (its loop ran 21 ms late once on a loaded
-    2-core machine, and its watchdog with it); not for the closed loop, where its 2000 wake-ups a second at that
-    priority preempt the graph's processes. RuntimeError when the tty does not appear within ``timeout`` [s].
+    ``realtime``: at SCHED_FIFO, for runs that time the board itself (a real board's MCU runs alone; at normal priority
+    a loaded host delays the emulator's loop, and its watchdog with it); not for the closed loop, where its 2000
+    wake-ups a second at that priority preempt the graph's processes. RuntimeError when the tty does not appear within
+    ``timeout`` [s].
     """
 
     def __init__(self, link: Path, *args: str, realtime: bool = False, timeout: float = 20.0) -> None:

@@ -10,9 +10,9 @@
 - **A host that cannot keep the rate.** ``host_stall_limit`` stalls of this bridge within ``host_stall_window``
   e-stop the board: a gap between its Command frames of the firmware's watchdog time (``BOARD_WATCHDOG``) or more,
   while active, switched an enabled board's motors off, and enabling it once more drives the arms with what the PIDs
-  computed while they sank (seen on a starved 2-core host: 2-3 trips a second, the arms swinging up to 1.8 rad at
-  12 V until the emulated mechanism broke). The stalls are judged on this host's own clock, not by the trips the
-  board reports: a starved bridge loses Feedback frames, and with them most trips (2 seen of 9 in 1.5 s). A trip
+  computed while they sank: on a starved host, trip after trip, the arms swing at full voltage until the mechanism
+  breaks. The stalls are judged on this host's own clock, not by the trips the board reports: a starved bridge
+  loses Feedback frames, and with them most of the trips they report. A trip
   behind a frozen board or a cut link, while this host kept sending, is not a stall. ``~/estop_reset`` releases it.
 - **Silence.** No Feedback for ``missed_frames`` periods: the board is reported silent; no F/T reading for
   ``missed_frames`` periods of ``ft_rate_hz``: the sensor is. A missing reading is never replaced by a zero.

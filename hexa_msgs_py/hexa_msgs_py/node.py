@@ -25,10 +25,9 @@ __all__ = ["TEARDOWN_LIMIT", "TEARDOWN_STALL", "declare_clock", "run", "spin_unt
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 # [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr
-# (faulthandler: from a C thread, so also while a C++ call holds the GIL). Two full `make test` runs saw three PID
-# processes stuck there past hexa launch's 5 s SIGINT grace (then ended by its SIGTERM) while a Python watchdog
-# thread could not run: a hang in rclpy's C++ with the GIL held (cf. ros2/rclpy#944, ros2/launch#124). The dump
-# names where; tests/graph_tools.assert_clean_exit reports such a stop apart from a crash.
+# (faulthandler: from a C thread, so also while a C++ call holds the GIL, where rclpy's C++ teardown can hang past
+# hexa launch's 5 s SIGINT grace, until its SIGTERM; cf. ros2/rclpy#944, ros2/launch#124). The dump names where;
+# tests/graph_tools.assert_clean_exit reports such a stop apart from a crash.
 TEARDOWN_LIMIT = 3.0
 TEARDOWN_STALL = "Timeout ("   # how faulthandler's dump begins
 

@@ -236,8 +236,8 @@ class PanelNode(Node):
 
     async def _list_parameters(self) -> dict:
         """{node: [{name, type, value, read_only, description}]} of the editable nodes that are running and answer
-        within CALL_TIMEOUT; the others are left out (the page asks again while some are missing). A loaded host
-        once left one node's reply out for 5 s, and the whole listing failed with it.
+        within CALL_TIMEOUT; the others are left out (the page asks again while some are missing), so one slow
+        node does not fail the whole listing.
         """
         out = {}
         await self._discovered(lambda: all(c.services_are_ready() for c in self._param_clients.values()))

@@ -189,7 +189,7 @@ class HexaPlant:
         self._geo = _kernels.pack_geometry(geo.base_joints, geo.arm_angles, geo.arm_lengths, geo.rod_lengths,
                                            geo.plate_joints)
         _kernels.warm_up()
-        # the per-step calls, bound to this client once (BulletClient's attribute lookup costs ~20 us per step)
+        # the per-step calls, bound to this client once (BulletClient looks each attribute up again on every call)
         cid = c._client
         self._step = functools.partial(p.stepSimulation, physicsClientId=cid)
         self._get_joint_states = functools.partial(p.getJointStates, physicsClientId=cid)

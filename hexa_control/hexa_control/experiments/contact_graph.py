@@ -47,7 +47,8 @@ HW_START_DELAY = 3.0   # [s] the trajectory holds home this long on the hw path 
 HW_TARE = 1.0          # [s] before the first trial starts: the tare, at rest
 
 ITERATION_TOPIC = "/hexa_supervisor/iteration"
-# what the contact figures need (not /joint_states: the recorder is one more Python process on this 2-core machine)
+# what the contact figures need (not /joint_states at 200 Hz: the recorder is one more Python process beside the
+# graph, and each message it takes costs CPU the graph's loops share)
 BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.PLATE_POSE,
               names.TRUE_CONTACT_FORCE, "/hexa_supervisor/impedance", ITERATION_TOPIC)
 
