@@ -101,19 +101,19 @@ def pytest_sessionstart(session):
 
 
 def pytest_terminal_summary(terminalreporter):
-    """The graph tests' CPU figures (pytest_runtest_call above), one line each, after the session, and the host's
-    speed; the same lines, with each failure's reason, are appended to the file ``$HEXA_TEST_SUMMARY`` names (the
-    Makefile prints it after both passes, where a CI log's tail shows it). Only in the run's own process: an xdist
-    worker reports through it.
+    """The graph tests' wall time and CPU figures (pytest_runtest_call above), one line each, after the session, and
+    the host's speed; the same lines, with each failure's reason, are appended to the file ``$HEXA_TEST_SUMMARY``
+    names (the Makefile prints it after both passes, where a CI log's tail shows it). Only in the run's own process:
+    an xdist worker reports through it.
     """
     if worker:
         return
-    rows = [(r.nodeid, dict(r.user_properties), r.outcome) for stats in terminalreporter.stats.values()
+    rows = [(r.nodeid, dict(r.user_properties), r.outcome, r.duration) for stats in terminalreporter.stats.values()
             for r in stats if getattr(r, "when", None) == "call" and "cpu_steal" in dict(r.user_properties)]
-    lines = [f"{props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  {outcome:7s} {nodeid}"
-             for nodeid, props, outcome in rows]
+    lines = [f"{wall:5.0f} s {props['cpu_used']:6.0f} core-s {100 * props['cpu_steal']:4.0f} % stolen  {outcome:7s} "
+             f"{nodeid}" for nodeid, props, outcome, wall in rows]
     if lines:
-        terminalreporter.section("CPU used, and stolen by the hypervisor, during the graph tests (/proc/stat)")
+        terminalreporter.section("Wall time, CPU used and CPU stolen by the hypervisor, of the graph tests' calls")
         for line in lines:
             terminalreporter.write_line(line)
     speed = f"host speed: a pure-Python reference loop took {terminalreporter.config.stash[_SPEED]:.1f} ms " \

@@ -279,7 +279,10 @@ def plot_bag_contact(path: Path, series: dict, impedance_topic: str) -> None:
     axes[1].set(ylabel="impedance of z")
     axes[2].set(xlabel="t [s]", ylabel="z [mm]")
     for ax in axes:
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+        else:   # e.g. no ~/impedance: the supervisor publishes it only while it controls a force
+            ax.text(0.5, 0.5, "not in the bag", transform=ax.transAxes, ha="center", va="center")
     _save(fig, path)
 
 
