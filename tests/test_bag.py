@@ -11,7 +11,7 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import NamedTuple
@@ -110,6 +110,21 @@ def record(path: Path, source: Source, storage: str = "sqlite3") -> dict[str, li
         sent = send(source)
         assert wait_until(lambda: recorder.counts == {t: N for t in TOPICS}, 5.0) is not None, recorder.counts
     return sent
+
+
+def sigint_after(proc: subprocess.Popen, wait: Callable[[], None]) -> tuple[int, str, str]:
+    """Run ``wait()`` (and its asserts), then Ctrl-C ``proc``, a command run as from a shell: (exit code, stdout,
+    stderr). ``proc`` is killed if ``wait`` fails or it does not exit within 10 s.
+    """
+    try:
+        wait()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, out, err
 
 
 def read_bag(path: Path) -> dict[str, list[tuple[int, bytes]]]:
@@ -268,15 +283,10 @@ def test_play_command_loops_until_sigint(recorded, sink):
     proc = subprocess.Popen([*HEXA, "bag", "play", str(recorded[0]), "--loop", "--rate", "4", "--topics", "bag/x",
                              "--wait-for-subscribers", str(DISCOVERY)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    try:
+    def third_pass() -> None:
         assert wait_until(lambda: len(got["/bag/x"]) >= 2 * N + N // 2, 60.0) is not None, len(got["/bag/x"])
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0, err
+    code, out, err = sigint_after(proc, third_pass)
+    assert code == 0, err
     published = int(out.split("/bag/x: ")[1].split()[0])
     assert published >= 2 * N + N // 2, out
     assert wait_until(lambda: len(got["/bag/x"]) == published, 5.0) is not None, (len(got["/bag/x"]), published)
@@ -346,18 +356,13 @@ def test_record_command_stops_on_sigint_and_closes_the_bag(source, tmp_path):
     path = tmp_path / "cli"
     proc = subprocess.Popen([*HEXA, "bag", "record", "-o", str(path), "/bag/x"],   # MCAP by default, as Jazzy
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
+    def fifty_sent() -> None:
         # the tap and the recorder; the recorder subscribed after discovering our writer, so it is matched too
         assert wait_until(lambda: source.publishers["/bag/x"].get_subscription_count() == 2, 2 * DISCOVERY) is not None
         send(source, n=50, topics=["/bag/x"])
         time.sleep(0.5)  # acknowledged is in the recorder's reader; let its executor write them
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0, err
+    code, out, err = sigint_after(proc, fifty_sent)
+    assert code == 0, err
     assert "  /bag/x: 50" in out
     info = bag_info(path)
     assert info.storage == "mcap" and [(t.name, t.count) for t in info.topics] == [("/bag/x", 50)]
