@@ -15,10 +15,10 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   velocity (at most ``input_timeout`` ahead);
 * **engagement**: leaving a hold (or a timeout without one) for a fresh reference, the target goes from the held
   (last measured) angle to the reference at ``engage_speed`` (with that speed as its feedforward velocity) until
-  it meets it, then follows it. Unpowered before the graph runs, the hw robot's arms sink 0.3 rad below home;
-  taken as a step at the link's gains, the first reference swung them up to 1.9 rad peak-to-peak at 12 V (the
-  board emulator's PyBullet robot, hw graph start-up). A reference within one period's ramp of the hold is taken
-  at once, so a start at the reference (the sim graph's) computes what it would without the ramp;
+  it meets it, then follows it. Unpowered before the graph runs, the hw robot's arms sink below home; taken as a
+  step at the link's gains, the first reference would swing them at full voltage (docs/graph.md). A reference
+  within one period's ramp of the hold is taken at once, so a start at the reference (the sim graph's) computes
+  what it would without the ramp;
 * dt is the difference of the measurement stamps; a stamp that goes back (a restarted plant, a bag replay)
   starts the loop afresh.
 
