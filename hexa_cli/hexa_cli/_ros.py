@@ -84,13 +84,14 @@ class RosSession:
         self._check_not_threaded()
         start = time.monotonic()
         last, changed = listing(), start
-        while (now := time.monotonic()) - start < max(limit, minimum) and (now - start < minimum
-                                                                           or now - changed < quiet):
+        while True:
+            now = time.monotonic()
+            if now - start >= max(limit, minimum) or (now - start >= minimum and now - changed >= quiet):
+                return last
             self.executor.spin_once(timeout_sec=_SPIN_PERIOD)
             current = listing()
             if current != last:
                 last, changed = current, time.monotonic()
-        return last
 
     def _check_not_threaded(self) -> None:
         if self._thread is not None:

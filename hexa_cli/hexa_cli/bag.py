@@ -104,7 +104,7 @@ class BagRecorder:
     all_topics : bool
         Also record every other (non-hidden) topic that has a publisher, including topics appearing later.
     storage : str
-        ``"sqlite3"`` or ``"mcap"``.
+        ``"mcap"`` (the default, as Jazzy's ros2 bag record) or ``"sqlite3"``.
     typestore : rosbags Typestore or None
         Where the message definitions written into the bag come from (default: ROS 2 Jazzy's standard types);
         a type it lacks is recorded with an empty definition and the type hash the graph reports.
