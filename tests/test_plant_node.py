@@ -1,5 +1,5 @@
-"""The plant node in this process, over real DDS, on the wall clock (motor-model backend): it paces simulated time at
-``real_time_factor``, drops a non-finite motor command without applying it, and owns its ``~/applied_voltage``.
+"""The plant node in this process, over real DDS, on the wall clock: it paces simulated time at ``real_time_factor``,
+drops a non-finite motor command without applying it, and offers its own topics and services under its name.
 """
 from __future__ import annotations
 
@@ -22,12 +22,14 @@ pytestmark = pytest.mark.slow
 
 
 class PlantInProcess:
-    """A motor-model plant node at 200 Hz on the wall clock and a listener in one executor; ``spin(seconds)``."""
+    """A plant node (motor-model backend unless told) at 200 Hz on the wall clock and a listener in one executor;
+    ``spin(seconds)``.
+    """
 
-    def __init__(self, *args: str) -> None:
+    def __init__(self, *args: str, backend: str = "motor_model") -> None:
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
-        self.node = PlantNode(cli_args=["--ros-args", "-p", "backend:=motor_model", "-p", "clock:=wall",
+        self.node = PlantNode(cli_args=["--ros-args", "-p", f"backend:={backend}", "-p", "clock:=wall",
                                         "-p", "publish_rate_hz:=200.0", *args], context=self.context)
         self.listener = Node("plant_listener", context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -115,13 +117,30 @@ def test_a_non_finite_command_is_dropped_and_changes_nothing():
     assert "finite" in values[-1]["last_dropped"], values[-1]
 
 
-def test_the_applied_voltage_is_the_nodes_own_topic():
-    """Renamed, the plant publishes its applied voltage under its own name (``~/applied_voltage``)."""
-    plant = PlantInProcess("-r", "__node:=plant_b")
+def test_a_renamed_plant_offers_its_own_topics_and_services_under_its_name():
+    """Renamed plant_b, the PyBullet plant publishes its applied voltage and its ground truth, and offers its tare
+    and reset, under /plant_b (``~/...``), and nothing under /hexa_plant.
+    """
+    plant = PlantInProcess("-r", "__node:=plant_b", backend="pybullet")
     try:
         plant.spin(1.0)
         topics = dict(plant.listener.get_topic_names_and_types())
+        services = dict(plant.listener.get_service_names_and_types())
     finally:
         plant.close()
-    assert topics.get("/plant_b/applied_voltage") == ["sensor_msgs/msg/JointState"], sorted(topics)
-    assert "/hexa_plant/applied_voltage" not in topics
+    assert {name: topics.get(name) for name in ("/plant_b/applied_voltage", "/plant_b/ground_truth/plate_pose",
+                                                "/plant_b/ground_truth/contact_force")} == {
+        "/plant_b/applied_voltage": ["sensor_msgs/msg/JointState"],
+        "/plant_b/ground_truth/plate_pose": ["geometry_msgs/msg/PoseStamped"],
+        "/plant_b/ground_truth/contact_force": ["geometry_msgs/msg/Vector3Stamped"]}, sorted(topics)
+    assert services.get("/plant_b/zero_ft_sensor") == ["std_srvs/srv/Trigger"], sorted(services)
+    assert services.get("/plant_b/reset") == ["std_srvs/srv/Trigger"], sorted(services)
+    assert not [n for n in [*topics, *services] if n.startswith("/hexa_plant/")], sorted([*topics, *services])
+
+
+def test_own_names():
+    assert names.own(names.TRUE_PLATE_POSE) == "~/ground_truth/plate_pose"
+    assert names.own(names.BRIDGE_VOLTAGE) == names.own(names.APPLIED_VOLTAGE) == "~/applied_voltage"
+    for name in ("/joint_states", "/hexa_plant", "/hexa_plant/", "hexa_plant/reset", "/motor_1_pid/state"):
+        with pytest.raises(ValueError, match="is not a name of the plant or the bridge"):
+            names.own(name)

@@ -64,11 +64,11 @@ class BridgeNode(LifecycleNode):
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-        self._pub_voltage = self.create_publisher(JointState, names.OWN_APPLIED_VOLTAGE, qos.STATE_QOS)
+        self._pub_voltage = self.create_publisher(JointState, names.own(names.BRIDGE_VOLTAGE), qos.STATE_QOS)
         self.commands = CommandSubscriptions(self, self._on_command)
         self.create_service(Trigger, "~/estop", self._estop)
         self.create_service(Trigger, "~/estop_reset", self._estop_reset)
-        self.create_service(Trigger, names.BRIDGE_ZERO_FT_SERVICE, self._zero_ft)
+        self.create_service(Trigger, names.own(names.BRIDGE_ZERO_FT_SERVICE), self._zero_ft)
         self._closing = threading.Event()
         self._realtime = self._set_priority(self.params.thread_priority)   # before the I/O thread: it inherits it
         self.create_timer(SUPERVISE_PERIOD, self._supervise)

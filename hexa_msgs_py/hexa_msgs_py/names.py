@@ -2,10 +2,9 @@
 from __future__ import annotations
 
 __all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
-           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "OWN_APPLIED_VOLTAGE", "APPLIED_VOLTAGE",
-           "BRIDGE_VOLTAGE", "BASE_FRAME",
+           "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BRIDGE_VOLTAGE", "BASE_FRAME",
            "PLATE_FRAME", "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
-           "BRIDGE_ZERO_FT_SERVICE", "motor_command"]
+           "BRIDGE_ZERO_FT_SERVICE", "motor_command", "own"]
 
 N_MOTORS = 6
 #: Joint names in /joint_states and /joint_reference, in motor order.
@@ -19,9 +18,8 @@ POSE_REFERENCE = "/plate/pose_reference"   # geometry_msgs/PoseStamped: x_r, wha
 PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK of /joint_states
 DIAGNOSTICS = "/diagnostics"               # diagnostic_msgs/DiagnosticArray
 CLOCK = "/clock"                           # rosgraph_msgs/Clock, when the plant publishes simulated time
-# What a motor driver (the plant, the bridge) applied: its own topic, sensor_msgs/JointState, effort [V]; resolved
-# under the two drivers' default node names below.
-OWN_APPLIED_VOLTAGE = "~/applied_voltage"
+# The names under /hexa_plant and /hexa_bridge are the plant's and the bridge's own (created as own(name), ~/...):
+# these are what they resolve to under the nodes' default names, for the nodes that use them.
 APPLIED_VOLTAGE = "/hexa_plant/applied_voltage"  # sensor_msgs/JointState, effort = voltage applied [V]
 BRIDGE_VOLTAGE = "/hexa_bridge/applied_voltage"  # sensor_msgs/JointState, effort = voltage the board applied [V]
 # Simulator ground truth, for evaluation only (no controller may subscribe): the true plate pose (frame base_link)
@@ -35,6 +33,20 @@ BRIDGE_ZERO_FT_SERVICE = "/hexa_bridge/zero_ft_sensor"  # std_srvs/Trigger: the 
 BASE_FRAME = "base_link"   # {O}
 PLATE_FRAME = "plate"      # {P}
 FT_FRAME = "ft_sensor"
+
+
+_OWNERS = ("hexa_plant", "hexa_bridge")   # the default node names of the nodes that own names here
+
+
+def own(name: str) -> str:
+    """The private form ``~/...`` of a name the plant or the bridge owns (``/hexa_plant/...``, ``/hexa_bridge/...``):
+    what the node creates its topic or service as, so that a renamed node offers it under its own name.
+    ``own(TRUE_PLATE_POSE)`` is ``~/ground_truth/plate_pose``.
+    """
+    _, owner, rest = (name.split("/", 2) + ["", ""])[:3]
+    if not name.startswith("/") or owner not in _OWNERS or not rest:
+        raise ValueError(f"{name!r} is not a name of the plant or the bridge (/{'/... or /'.join(_OWNERS)}/...)")
+    return "~/" + rest
 
 
 def motor_command(i: int) -> str:

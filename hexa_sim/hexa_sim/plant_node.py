@@ -87,16 +87,17 @@ class PlantNode(Node):
         self._pub_js = self.create_publisher(JointState, names.JOINT_STATES, qos.STATE_QOS)
         if self._multibody:
             self._pub_wrench = self.create_publisher(WrenchStamped, names.FT_WRENCH, qos.STATE_QOS)
-            self._pub_true_pose = self.create_publisher(PoseStamped, names.TRUE_PLATE_POSE, qos.STATE_QOS)
-            self._pub_true_force = self.create_publisher(Vector3Stamped, names.TRUE_CONTACT_FORCE, qos.STATE_QOS)
-            self.create_service(Trigger, names.ZERO_FT_SERVICE, self._on_zero_ft)
-            self.create_service(Trigger, names.RESET_SERVICE, self._on_reset)
+            self._pub_true_pose = self.create_publisher(PoseStamped, names.own(names.TRUE_PLATE_POSE), qos.STATE_QOS)
+            self._pub_true_force = self.create_publisher(Vector3Stamped, names.own(names.TRUE_CONTACT_FORCE),
+                                                           qos.STATE_QOS)
+            self.create_service(Trigger, names.own(names.ZERO_FT_SERVICE), self._on_zero_ft)
+            self.create_service(Trigger, names.own(names.RESET_SERVICE), self._on_reset)
         self._pub_clock = None
         if self.lockstep or p.publish_clock:
             self._pub_clock = self.create_publisher(Clock, names.CLOCK, qos.LOCKSTEP_CLOCK_QOS if self.lockstep
                                                     else qos.CLOCK_QOS)
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-        self._pub_applied = self.create_publisher(JointState, names.OWN_APPLIED_VOLTAGE, qos.STATE_QOS)
+        self._pub_applied = self.create_publisher(JointState, names.own(names.APPLIED_VOLTAGE), qos.STATE_QOS)
         self.commands = CommandSubscriptions(self, self._on_command)
         self._wrench_every = max(1, int(round(p.publish_rate_hz / p.wrench_rate_hz)))
         self._tick = 0
