@@ -115,35 +115,24 @@ def test_sigint_during_start_up_is_a_clean_exit(delay):
 @pytest.mark.slow
 def test_hexa_run_starts_one_node_with_its_ros_args():
     """``hexa run hexa_sim plant_node --ros-args ...``, as ``ros2 run``: the node runs under the name and with the
-    parameters given (a motor-model plant renamed plant_run, at 50 Hz, publishing /clock), and Ctrl-C ends it with 0.
+    parameters given (a motor-model plant renamed plant_run, at 50 Hz), and Ctrl-C ends it with 0.
     """
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
     from sensor_msgs.msg import JointState
 
-    from hexa_msgs_py import names, qos
+    from hexa_cli.probe import Probe
+    from hexa_msgs_py import names
 
     proc = subprocess.Popen([sys.executable, "-m", "hexa_cli.main", "run", "hexa_sim", "plant_node", "--ros-args",
                              "-r", "__node:=plant_run", "-p", "backend:=motor_model", "-p", "clock:=wall",
                              "-p", "publish_rate_hz:=50.0"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             text=True)
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    got: list = []
+    probe = Probe({names.JOINT_STATES: JointState})
     try:
-        listener = Node("run_listener", context=context)
-        listener.create_subscription(JointState, names.JOINT_STATES, got.append, qos.STATE_QOS)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(listener)
-        end = time.monotonic() + 60.0
-        while len(got) < 100 and time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.1)
-        topics = dict(listener.get_topic_names_and_types())
-        executor.shutdown()
-        listener.destroy_node()
+        assert probe.wait_for(names.JOINT_STATES, 100, timeout=60.0), len(probe.take(names.JOINT_STATES))
+        got = [m for _, m in probe.take(names.JOINT_STATES)]
+        topics = dict(probe.node.get_topic_names_and_types())
     finally:
-        rclpy.try_shutdown(context=context)
+        probe.close()
         proc.send_signal(signal.SIGINT)
         try:
             _, err = proc.communicate(timeout=30)
@@ -151,7 +140,6 @@ def test_hexa_run_starts_one_node_with_its_ros_args():
             if proc.poll() is None:
                 proc.kill()
                 proc.communicate()
-    assert len(got) >= 100, len(got)
     stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in got[-50:]]
     assert (stamps[-1] - stamps[0]) / (len(stamps) - 1) == pytest.approx(1 / 50.0, rel=0.05), stamps
     assert "/plant_run/applied_voltage" in topics, sorted(topics)
