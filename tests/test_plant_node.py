@@ -79,10 +79,10 @@ def test_a_non_finite_command_is_dropped_and_changes_nothing():
     diagnostics count the dropped commands, with the reason.
     """
     plant = PlantInProcess("-p", "input_timeout:=0.1")
-    applied = plant.subscribe(JointState, "/hexa_plant/applied_voltage", qos.STATE_QOS)
+    applied = plant.subscribe(JointState, names.APPLIED_VOLTAGE, qos.STATE_QOS)
     states = plant.subscribe(JointState, names.JOINT_STATES, qos.STATE_QOS)
     status = plant.subscribe(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-    command = plant.listener.create_publisher(JointState, "/motor_1/command", qos.COMMAND_QOS)
+    command = plant.listener.create_publisher(JointState, names.motor_command(1), qos.COMMAND_QOS)
     sent = {"valid": 0, "bad": 0}
     next_send = [time.monotonic()]
 
@@ -104,7 +104,7 @@ def test_a_non_finite_command_is_dropped_and_changes_nothing():
         plant.close()
     assert sent["bad"] >= 100, sent
     first = next(i for i, (_, m) in enumerate(applied) if m.effort[0] != 0.0)
-    tail = [m.effort[0] for _, m in applied[first:] if _ < next_send[0] - 0.05]
+    tail = [m.effort[0] for t, m in applied[first:] if t < next_send[0] - 0.05]
     # ~/applied_voltage comes at wrench_rate_hz (100 Hz) on the wall clock: about 240 in the 2.4 s judged
     assert len(tail) >= 200 and set(tail) == {1.5}, (len(tail), sorted(set(tail)))
     assert all(math.isfinite(v) for _, m in states for v in [*m.position, *m.velocity])
