@@ -96,6 +96,8 @@ class GuardedApproach:
         self.speed = np.full(6, params.approach_speed)
         self.reference: np.ndarray | None = None
         self.touched = np.zeros(6, dtype=bool)
+        self.height = np.full(6, np.nan)   # the last reference above the learnt surface [m] (NaN: none learnt)
+        self.pressing = np.zeros(6, dtype=bool)   # x_d asks for a move toward the surface from the last reference
         self._held = np.full(6, np.nan)   # the reference at the touch that holds the axis, and the lag correction
         self._force = np.zeros(6)
         self.begin_trial()
@@ -108,6 +110,11 @@ class GuardedApproach:
         self._lifted = np.zeros(6, dtype=bool)
 
     @property
+    def pressed(self) -> np.ndarray:
+        """The force along u, low-passed at ``touch_cutoff_hz`` [N] (task frame, 6)."""
+        return self.direction * self._force
+
+    @property
     def active(self) -> bool:
         return bool(self.guarded.any())
 
@@ -115,10 +122,16 @@ class GuardedApproach:
         """Forget the motion (not what was learnt): the next step starts from x_d."""
         self.reference = None
         self.touched[:] = False
+        self.height[:] = np.nan
+        self.pressing[:] = False
         self._force[:] = 0.0
 
-    def step(self, desired: np.ndarray, current: np.ndarray, force: np.ndarray, dt: float) -> np.ndarray:
-        """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6)."""
+    def step(self, desired: np.ndarray, current: np.ndarray, force: np.ndarray, dt: float,
+             hold: np.ndarray | None = None) -> np.ndarray:
+        """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6).
+        ``hold`` (6, NaN elsewhere): the reference of the axes another loop holds (the motor force path): it is the
+        approach's reference there, a touch included (it is learnt where it was met, at that loop's speed).
+        """
         if self.reference is None:
             self.reference = desired.copy()
         g, u, p = self.guarded, self.direction, self.params
@@ -131,10 +144,14 @@ class GuardedApproach:
         height = u * (previous - self.surface)
         allowed = np.where(np.isnan(height), np.inf, np.maximum(height - self.margin, 0.0) + self.speed * dt)
         free = g & ~self.touched
+        self.height, self.pressing = height, toward > 0.0
         limited = free & (toward > allowed)
         ref[limited] = previous[limited] - u[limited] * allowed[limited]
         held = g & self.touched
         ref[held] = np.where(toward[held] > 0.0, previous[held], desired[held])   # only away from the surface
+        other = np.zeros(6, dtype=bool) if hold is None else ~np.isnan(hold)
+        if hold is not None:
+            ref[other] = hold[other]
         self.touched &= ~(held & (u * (desired - self._held) > self.margin))   # released by the retreat
         touch = free & (u * self._force > p.touch_force)
         if touch.any():
@@ -143,7 +160,8 @@ class GuardedApproach:
             self._touch_reference[first] = ref[first]
             self._touch_speed[first] = closing[first]
             self._held[touch] = ref[touch] + u[touch] * np.abs(closing[touch]) * p.approach_lag
-            ref[touch] = current[touch]   # stop where the plate is: the motors hold their encoder counts
+            stop = touch & ~other
+            ref[stop] = current[stop]   # stop where the plate is: the motors hold their encoder counts
             self.touched |= touch
         seen = g & ~np.isnan(self._touch_reference)
         self._peak[seen] = np.fmax(self._peak[seen], u[seen] * self._force[seen])

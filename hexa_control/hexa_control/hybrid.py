@@ -11,7 +11,10 @@ reading, and returns x_r = x_d + S x_i (eq. 15's input), shaped by the safety li
   quantised, a count of one motor moves x_c by a fraction of a millimetre) and f_e, from the trial's first
   contact to its end;
 * a collision retracts and holds (hexa_control.safety); every reference passes the speed limit and the
-  workspace check.
+  workspace check;
+* with ``force_path`` ``motor`` (hexa_control.force_loop) the guarded axes are force controlled at the motors once
+  the approach is near the surface: their reference follows x_c, and :attr:`HybridSupervisor.joint_effort` is the
+  torque per arm [N m] the motor PIDs add (0 elsewhere and on the paper's path).
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from scipy.spatial.transform import Rotation
 from hexa_msgs_py.spec import spec
 
 from .approach import ApproachLog, ApproachParams, GuardedApproach
+from .force_loop import ForceLoop, ForceLoopParams
 from .ilc import IlcParams, ImpedanceLearning, IterationLog
 from .impedance import Admittance, ImpedanceParams
 from .safety import ForceSafety, ReferenceShaper, SafetyParams
@@ -57,12 +61,21 @@ class SupervisorState:
 
 
 class HybridSupervisor:
-    """One supervisor. ``reachable(pose) -> bool`` is the workspace check (HexaKinematics.inverse's mask)."""
+    """One supervisor. ``reachable(pose) -> bool`` is the workspace check (HexaKinematics.inverse's mask);
+    ``jacobian(pose) -> (6, 6)`` the plate twist per arm rate (needed by the motor force path) and
+    ``friction_torque`` (6,) the gearboxes' Coulomb torque [N m] its compensation scales.
+    """
 
     def __init__(self, impedance: ImpedanceParams, safety: SafetyParams, ilc: IlcParams,
                  reachable: Callable[[np.ndarray], bool], params: SupervisorParams | None = None,
-                 approach: ApproachParams | None = None) -> None:
+                 approach: ApproachParams | None = None, force_loop: ForceLoopParams | None = None,
+                 jacobian: Callable[[np.ndarray], np.ndarray] | None = None,
+                 friction_torque: np.ndarray | None = None) -> None:
         self.params = params or SupervisorParams()
+        self.jacobian = jacobian
+        self.friction_torque = np.zeros(6) if friction_torque is None else np.asarray(friction_torque, dtype=float)
+        self.joint_effort = np.zeros(6)
+        self.force_loop = ForceLoop(ForceLoopParams())
         self.admittance = Admittance(impedance)
         self.approach_log: ApproachLog | None = None
         self.set_approach_params(approach or ApproachParams())
@@ -71,9 +84,12 @@ class HybridSupervisor:
         self.safety = ForceSafety(safety)
         self.shaper = ReferenceShaper(safety, reachable)
         self.trial_duration: float | None = None
+        self.set_force_loop_params(force_loop or ForceLoopParams())
         self._reset_motion()
 
     def _reset_motion(self) -> None:
+        self.force_loop.reset()
+        self.joint_effort = np.zeros(6)
         self._prev_desired: np.ndarray | None = None
         self._prev_current: np.ndarray | None = None
         self._velocity = np.zeros(6)
@@ -108,11 +124,28 @@ class HybridSupervisor:
         self.learning.iteration = iteration
 
     def set_approach_params(self, approach: ApproachParams) -> None:
-        """A new approach (what it learnt is forgotten): it guards the translational force axes with f_d != 0."""
+        """A new approach (what it learnt is forgotten): it guards the translational force axes with f_d != 0.
+        ValueError for 'follow' under the motor force path.
+        """
+        loop = getattr(self, "force_loop", None)
+        if loop is not None and loop.motor and approach.approach != "guarded":
+            raise ValueError(f"approach {approach.approach!r} cannot serve force_path 'motor': it needs 'guarded'")
         f_d = np.asarray(self.admittance.params.force_desired, dtype=float)
         translational = np.arange(6) < 3
         self.approach = GuardedApproach(approach, self.admittance.selection.astype(bool) & translational & (f_d != 0),
                                         np.sign(f_d))
+
+    def set_force_loop_params(self, force_loop: ForceLoopParams) -> None:
+        """New force loop parameters (the loop's state is kept); ValueError for the motor path without a guarded
+        approach (it engages where the approach nears the surface) or without a Jacobian.
+        """
+        if force_loop.force_path == "motor":
+            if self.approach.params.approach != "guarded":
+                raise ValueError("force_path 'motor' needs approach 'guarded' (it engages near the learnt surface), "
+                                 f"got approach {self.approach.params.approach!r}")
+            if self.jacobian is None:
+                raise ValueError("force_path 'motor' needs the kinematics' Jacobian; this supervisor has none")
+        self.force_loop.params = force_loop
 
     def set_safety_params(self, safety: SafetyParams) -> None:
         self.safety.params = safety
@@ -129,6 +162,7 @@ class HybridSupervisor:
         self._hold = None
         self.admittance.reset()
         self.approach.reset()
+        self.force_loop.reset()
 
     # --- the control step --------------------------------------------------------------------------------
     def step(self, desired, current, wrench, dt: float) -> np.ndarray:
@@ -144,19 +178,47 @@ class HybridSupervisor:
         state = self.safety.update(f_a[:3])
         self.force_error = self.admittance.force_error(f_a)
         if state == "collision":
+            self.force_loop.reset()
+            self.joint_effort = np.zeros(6)
             if self._hold is None:
                 self._hold = (self.shaper.last if self.shaper.last is not None else x_c) + self.safety.retraction
             return self.shaper.shape(self._hold, dt)
-        adm, approach = self.admittance, self.approach
+        adm, approach, loop = self.admittance, self.approach, self.force_loop
+        engaged = np.zeros(6, dtype=bool)
         if approach.active:   # x_d of the guarded axes replaced by the approach's reference
             task = adm.to_task(x_d)
-            x_d = x_d + adm.to_base(approach.step(task, adm.to_task(x_c), adm.to_task(f_a), dt) - task)
-            offset = adm.step(f_a, dt, engaged=~approach.guarded | approach.touched)
+            current = adm.to_task(x_c)
+            hold = None
+            if loop.motor:    # the force loop holds the axes near the surface; the position loops follow x_c
+                # near: within engage_margin of the learnt surface (the approach's state of the last step); not
+                # while x_d retreats (the held force would count as a new touch and keep the plate down)
+                near = approach.height <= loop.params.engage_margin
+                engaged = approach.guarded & (approach.touched | near) & approach.pressing
+                wrench = loop.step(engaged, approach.pressed, approach.params.touch_force, approach.direction,
+                                   approach.surface, self.force_error, current, dt)
+                hold = np.where(engaged, loop.follow, np.nan)
+                self.joint_effort = self._effort(wrench, self.shaper.last if self.shaper.last is not None else x_c)
+            ref = approach.step(task, current, adm.to_task(f_a), dt, hold)
+            x_d = x_d + adm.to_base(ref - task)
+            offset = adm.step(f_a, dt, engaged=(~approach.guarded | approach.touched) & ~engaged)
         else:
             offset = adm.step(f_a, dt)
         reference = self.shaper.shape(x_d + offset, dt)
         self._learn(x_d, x_c, state, dt)
         return reference
+
+    def _effort(self, wrench: np.ndarray, pose: np.ndarray) -> np.ndarray:
+        """The torque per arm [N m]: tau = J^T w (w in the task frame, taken to {O}) plus the Coulomb compensation,
+        at ``pose`` (the last reference: where the arms are told to be).
+        """
+        loop, adm = self.force_loop, self.admittance
+        if not loop.engaged.any() and not wrench.any():
+            return np.zeros(6)
+        jac = self.jacobian(pose)
+        tau = jac.T @ adm.to_base(wrench)
+        share = loop.friction()
+        push = jac.T @ adm.to_base(share)   # the arms' way for the error's push
+        return tau + self.friction_torque * np.sign(push) * float(np.max(np.abs(share)))
 
     def _learn(self, x_d: np.ndarray, x_c: np.ndarray, state: str, dt: float) -> None:
         if self._prev_desired is None:

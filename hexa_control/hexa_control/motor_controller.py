@@ -25,6 +25,12 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
   the loop gets) more than ``following_error_limit`` from the measured angle for ``following_error_time``: the
   motor gets 0 V from then on, latched until :meth:`MotorController.reset_fault` or until the motors' power comes
   back after having been off. An encoder that stopped, a reversed motor, a stuck arm, an unstable loop;
+* **joint effort** (``effort_input``, the motor force path: hexa_control.force_loop): the torque tau [N m] the
+  supervisor asks of this arm is added to the loop's output as R tau / K volts (motors.yaml's DC model at
+  standstill), within ``effort_voltage_limit`` and the loop's voltage limit; an effort older than the PID's
+  ``input_timeout`` counts as 0 (never a stale push), and none acts while the output is 0 V (unpowered, tripped).
+  While one acts, the PID's integral holds (OUR CHOICE: the force path owns the force axis, whose reference follows
+  the encoders with a lag that an integral would turn into a spring against it);
 * **motors powered** (:meth:`MotorController.set_powered`, default powered: a graph that does not say): while the
   motors are off (the board disabled, e-stopped, its watchdog tripped) nothing is judged and the command is 0 V;
   when they come back, the loop starts again from the integral it had when they went (frozen meanwhile: nothing
@@ -66,6 +72,11 @@ class MotorSelection:
                                read_only=True)
     estop_service: str = spec("", "on a following-error trip, call this std_srvs/Trigger service once (the bridge's "
                                   "~/estop in the hw graph); empty: none", read_only=True)
+    effort_input: bool = spec(False, "add the supervisor's joint effort (/joint_effort, N m) to the output as "
+                                     "R tau / K volts (the motor force path); lockstep: wait for it each tick",
+                              read_only=True)
+    effort_voltage_limit: float = spec(3.0, "the joint effort's voltage at most [V]", low=0.0, high=24.0,
+                                       read_only=True)
 
 
 @dataclass(frozen=True)
@@ -82,8 +93,12 @@ class MotorController:
     """``set_reference`` on each reference, ``step`` on each measurement; ``status`` says what it does."""
 
     def __init__(self, pid: PidParams, loop: LoopParams, hold_at_start: bool = True,
-                 hold_on_timeout: bool = True, following: FollowingErrorParams | None = None) -> None:
+                 hold_on_timeout: bool = True, following: FollowingErrorParams | None = None,
+                 volts_per_torque: float = 0.0, effort_voltage_limit: float = 0.0) -> None:
         self.loop = PositionLoop(pid, loop)
+        self.volts_per_torque, self.effort_voltage_limit = volts_per_torque, effort_voltage_limit
+        self.effort: tuple[float, float] | None = None   # the joint effort [N m] and when it was received [s]
+        self.effort_voltage = 0.0   # what the effort added to the last command [V]
         self.following = FollowingErrorMonitor(following or FollowingErrorParams())
         self.hold_at_start, self.hold_on_timeout = hold_at_start, hold_on_timeout
         self.powered = True
@@ -118,7 +133,23 @@ class MotorController:
         selection = from_values(MotorSelection, values)
         return cls(from_values(PidParams, values, cls.pid_defaults(motors, selection.motor_index)),
                    from_values(LoopParams, values, cls.loop_defaults(motors)), selection.hold_at_start,
-                   selection.hold_on_timeout, from_values(FollowingErrorParams, values))
+                   selection.hold_on_timeout, from_values(FollowingErrorParams, values),
+                   *cls.effort_gain(motors, selection))
+
+    @staticmethod
+    def effort_gain(motors: Motors, selection: MotorSelection) -> tuple[float, float]:
+        """(volts per N m of joint effort, their limit [V]) of the selected motor: R / K of its DC model, 0 without
+        ``effort_input``.
+        """
+        dc = motors.dc_constants()[selection.motor_index - 1]
+        return (dc.resistance / dc.torque_constant if selection.effort_input else 0.0,
+                selection.effort_voltage_limit)
+
+    def set_effort(self, torque: float, now: float) -> None:
+        """The joint effort tau [N m] (finite) received at ``now`` [s, node clock]."""
+        if not math.isfinite(torque):
+            raise ValueError(f"the joint effort must be finite, got {torque}")
+        self.effort = (torque, now)
 
     def set_reference(self, position: float, velocity: float, stamp: float, now: float) -> None:
         self.reference = Reference(position, velocity, stamp, now)
@@ -190,7 +221,16 @@ class MotorController:
             self._engaging, target, velocity = self._engage(target, velocity, dt, params.engage_speed)
         if self.following.update(t, target, measurement) is not None:
             return self._off(now)
-        self.command = self.loop.update(t, target, measurement, dt, velocity)
+        effort = 0.0
+        if self.effort is not None and now - self.effort[1] <= params.input_timeout:
+            lim = self.effort_voltage_limit
+            effort = min(max(self.volts_per_torque * self.effort[0], -lim), lim)
+        # while an effort acts the integral holds: on the force axis the reference follows the encoders with a lag,
+        # and an integral of that lag would build a spring against the force path
+        command = self.loop.update(t, target, measurement, dt, velocity, integrate=effort == 0.0)
+        vmax = params.voltage_limit
+        self.command = min(max(command + effort, -vmax), vmax)
+        self.effort_voltage = self.command - command
         self.status = TIMED_OUT if timed_out else "tracking" if self.reference is not None else HOLDING
         self.commanded_at = now
         return self.command
@@ -200,7 +240,7 @@ class MotorController:
         trip = self.following.tripped
         self.status = UNPOWERED if trip is None else trip.describe(self.following.params.following_error_limit)
         self._disengage()
-        self.command, self.commanded_at = 0.0, now
+        self.command, self.commanded_at, self.effort_voltage = 0.0, now, 0.0
         return 0.0
 
     def _disengage(self) -> None:

@@ -71,8 +71,11 @@ class Pid:
         self._prev_meas: float | None = None
         self._last: tuple[float, float, float] | None = None  # (error, reference velocity, unclamped output)
 
-    def update(self, reference: float, measurement: float, dt: float, reference_velocity: float = 0.0) -> float:
-        """Armature voltage [V] for a reference and a measured angle [rad], dt [s] since the last update."""
+    def update(self, reference: float, measurement: float, dt: float, reference_velocity: float = 0.0,
+               integrate: bool = True) -> float:
+        """Armature voltage [V] for a reference and a measured angle [rad], dt [s] since the last update;
+        ``integrate`` False holds the integral (a force path owns an axis of this motor's load).
+        """
         if not (math.isfinite(reference) and math.isfinite(measurement) and math.isfinite(reference_velocity)):
             raise ValueError(f"PID inputs must be finite: reference {reference}, measurement {measurement}, "
                              f"reference velocity {reference_velocity}")
@@ -84,7 +87,7 @@ class Pid:
         raw = p.kp * error + self.integral + p.kd * (reference_velocity - self._dmeas) + p.kff * reference_velocity
         out = min(max(raw, -p.voltage_limit), p.voltage_limit)
         saturated_with_error = (raw > p.voltage_limit and error > 0) or (raw < -p.voltage_limit and error < 0)
-        if not saturated_with_error:
+        if integrate and not saturated_with_error:
             self.integral = min(max(self.integral + p.ki * error * dt, -p.integral_limit), p.integral_limit)
         self._last = (error, reference_velocity, raw)
         return out

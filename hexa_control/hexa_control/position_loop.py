@@ -137,9 +137,10 @@ class PositionLoop:
         self.corrections += loop > 1
 
     def update(self, t: float, reference: float, measurement: float, dt: float,
-               reference_velocity: float = 0.0) -> float:
+               reference_velocity: float = 0.0, integrate: bool = True) -> float:
         """Voltage [V] at time t [s] for the reference [rad] and the measured angle [rad]; dt [s] since the last
-        update. Non-finite inputs or dt <= 0 raise ValueError and change nothing.
+        update; ``integrate`` False holds the PID's integral. Non-finite inputs or dt <= 0 raise ValueError and
+        change nothing.
         """
         if not (math.isfinite(t) and math.isfinite(reference) and math.isfinite(measurement)
                 and math.isfinite(reference_velocity) and dt > 0.0):
@@ -156,7 +157,7 @@ class PositionLoop:
             if self._phase == "stopped":
                 self.pid.observe(measurement, dt)
                 return 0.0
-        out = self.pid.update(reference, measurement, dt, reference_velocity)
+        out = self.pid.update(reference, measurement, dt, reference_velocity, integrate)
         if self._phase == "driving":
             if abs(reference - measurement) > p.tolerance:
                 self._within_since = None

@@ -21,11 +21,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from hexa_description import load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_msgs_py.spec import from_values, spec
 
 from .approach import ApproachLog, ApproachParams
+from .force_loop import ForceLoopParams
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams, IterationLog
 from .impedance import ImpedanceParams, impedance_defaults
@@ -115,10 +117,14 @@ class SupervisorRuntime:
     @classmethod
     def build(cls, impedance: ImpedanceParams, ilc: IlcParams, safety: SafetyParams, supervisor: SupervisorParams,
               node: SupervisorNodeParams, kinematics: HexaKinematics,
-              approach: ApproachParams | None = None) -> "SupervisorRuntime":
-        """The supervisor of these parameter sets, with the workspace check of ``kinematics``."""
+              approach: ApproachParams | None = None,
+              force_loop: ForceLoopParams | None = None) -> "SupervisorRuntime":
+        """The supervisor of these parameter sets, with the workspace check and the Jacobian of ``kinematics`` and
+        the gearbox friction of motors.yaml.
+        """
+        friction = np.full(6, load_motors().gearbox.friction_torque)
         core = HybridSupervisor(impedance, safety, ilc, lambda pose: kinematics.inverse(pose, valid_mask=True)[1],
-                                supervisor, approach)
+                                supervisor, approach, force_loop, kinematics.twist_jacobian, friction)
         return cls(core, node.input_timeout, supervisor.learning, node)
 
     @classmethod
@@ -127,7 +133,14 @@ class SupervisorRuntime:
         return cls.build(from_values(ImpedanceParams, values, impedance_overrides(kinematics)),
                          from_values(IlcParams, values), from_values(SafetyParams, values),
                          from_values(SupervisorParams, values), from_values(SupervisorNodeParams, values),
-                         kinematics, from_values(ApproachParams, values))
+                         kinematics, from_values(ApproachParams, values), from_values(ForceLoopParams, values))
+
+    @property
+    def effort(self) -> np.ndarray:
+        """The torque per arm [N m] the motor PIDs add with the last x_r (the motor force path's); 0 while holding:
+        the F/T reading or x_c stale, a refused step.
+        """
+        return np.zeros(6) if self.holding else self.core.joint_effort.copy()
 
     @property
     def force_axes(self) -> bool:
@@ -183,7 +196,7 @@ class SupervisorRuntime:
         x_c = self.current[0]
         force = self.force_axes
         if self.stale(now):
-            return None
+            return None   # (the hold: no joint effort, :attr:`effort`)
         if self.wrench is None:
             if force:
                 self.status, self.level = "no F/T reading yet: not commanding the force axes", WARN

@@ -213,6 +213,13 @@ class HexaKinematics:
                           Jx, jt)
         return Jx, jt
 
+    def twist_jacobian(self, pose, theta=None) -> np.ndarray:
+        """J (6, 6) with [v; omega] = J theta_dot (J_x^-1 diag(J_theta)); its transpose maps a wrench on the plate
+        [N, N m] in {O} to the arm torques [N m] that exert it (virtual work). LinAlgError at a singularity.
+        """
+        jx, jt = self.jacobian(pose, theta)
+        return np.linalg.solve(jx, np.diag(jt))
+
     def singularity(self, pose) -> SingularityReport:
         """Determinant, condition number and per-chain transmission indices at ``pose`` (see module notes)."""
         Jx, jt = self.jacobian(pose)

@@ -1,7 +1,7 @@
 """Topic names, frame ids, joint and node names of the Hexa stack: the interface, in one place (REP-103 units)."""
 from __future__ import annotations
 
-__all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "POSE_DESIRED",
+__all__ = ["N_MOTORS", "JOINT_NAMES", "JOINT_STATES", "FT_WRENCH", "JOINT_REFERENCE", "JOINT_EFFORT", "POSE_DESIRED",
            "POSE_REFERENCE", "PLATE_POSE", "DIAGNOSTICS", "CLOCK", "APPLIED_VOLTAGE", "BRIDGE_VOLTAGE", "BASE_FRAME",
            "PLATE_FRAME", "FT_FRAME", "TRUE_PLATE_POSE", "TRUE_CONTACT_FORCE", "ZERO_FT_SERVICE", "RESET_SERVICE",
            "BRIDGE_ZERO_FT_SERVICE", "FT_SENSOR_ZERO_SERVICE", "MOTORS_ENABLED", "motor_command", "own"]
@@ -13,6 +13,7 @@ JOINT_NAMES = tuple(f"motor_{i}" for i in range(1, N_MOTORS + 1))
 JOINT_STATES = "/joint_states"             # sensor_msgs/JointState: position [rad], velocity [rad/s]
 FT_WRENCH = "/ft_sensor/wrench"            # geometry_msgs/WrenchStamped, frame ft_sensor, N and N m
 JOINT_REFERENCE = "/joint_reference"       # sensor_msgs/JointState: theta_r [rad], theta_r_dot [rad/s]
+JOINT_EFFORT = "/joint_effort"             # sensor_msgs/JointState: effort, the torque per arm [N m] the PIDs add
 POSE_DESIRED = "/plate/pose_desired"       # geometry_msgs/PoseStamped: x_d
 POSE_REFERENCE = "/plate/pose_reference"   # geometry_msgs/PoseStamped: x_r, what IK solves
 PLATE_POSE = "/plate/pose"                 # geometry_msgs/PoseStamped: x_c, FK of /joint_states

@@ -25,6 +25,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..approach import APPROACH_MODES
+from ..force_loop import FORCE_PATHS
 from ..position_loop import MODES
 
 
@@ -187,10 +188,10 @@ def _run_slope(args: argparse.Namespace) -> int:
 
 def _print_touch(records) -> None:
     print(f"{'it':>3} {'B_d [N s/m]':>12} {'K_d [N/m]':>10} {'peak [N]':>9} {'(F/T)':>6} {'final [N]':>10} "
-          f"{'contact':>8} {'losses':>7}")
+          f"{'contact':>8} {'losses':>7} {'rest [mm]':>10}")
     for r in records:
         print(f"{r.iteration:3d} {r.damping:12.1f} {r.stiffness:10.2f} {r.peak_force:9.2f} {r.peak_force_ft:6.2f} "
-              f"{r.final_force:10.3f} {r.contact_share_final:8.0%} {r.contact_losses:7d}")
+              f"{r.final_force:10.3f} {r.contact_share_final:8.0%} {r.contact_losses:7d} {r.rest_error * 1e3:10.2f}")
 
 
 def _run_touch(args: argparse.Namespace) -> int:
@@ -217,12 +218,13 @@ def _run_touch(args: argparse.Namespace) -> int:
             env = Environment(height=TouchTask().environment.height if args.height is None else args.height,
                               **obstacle)
         task = TouchTask(environment=env, force_desired=args.force_desired, law=args.law,
-                         iterations=args.iterations, initial=args.initial, approach=args.approach)
+                         iterations=args.iterations, initial=args.initial, approach=args.approach,
+                         force_path=args.force_path)
     except ValueError as err:
         print(f"hexa experiment touch: {err}", file=sys.stderr)
         return 2
     print(f"obstacle: {env.kind} at {env.height:.5f} m, {env.stiffness:g} N/m; f_d = {task.force_desired} N, "
-          f"{task.law} law from {task.initial:g}, {task.approach} approach")
+          f"{task.law} law from {task.initial:g}, {task.approach} approach, force path {task.force_path}")
     bar, tick = _progress_bar(task.iterations, "touch trials")
     with bar:
         result = run_touch(task, progress=lambda k: tick())
@@ -328,6 +330,9 @@ def register(sub) -> None:
     touch.add_argument("--approach", choices=APPROACH_MODES, default="guarded",
                        help="the force axis: 'guarded' learns the surface and the approach speed, then holds f_d "
                             "(default); 'follow' is the paper's impedance from the start")
+    touch.add_argument("--force-path", choices=FORCE_PATHS, default="motor",
+                       help="'motor': the force loop on the motors' voltage, below the position loops (default; "
+                            "needs --approach guarded); 'impedance': eq. 25 through the position loops (the paper's)")
     touch.add_argument("--json", type=Path, help="write one record per iteration to this file (a JSON array)")
     touch.add_argument("--graph", nargs="?", const="sim", choices=("sim", "hw"),
                        help="also run it through the launched lockstep node graph ('sim', the default), judged from "

@@ -8,7 +8,7 @@ uses) and runs, tick by tick, what the lockstep graph runs (see hexa_msgs_py.loc
 3. the kinematics' FK of the encoders: x_c;
 4. the supervisor's step on x_d, x_c (and the F/T reading with a force axis), or its held reference;
 5. the kinematics' IK of x_r: theta_r and its rate;
-6. each motor's controller on its encoder and theta_r;
+6. each motor's controller on its encoder, theta_r and (``effort_input``) the supervisor's joint effort;
 7. the plant holds the six voltages for one tick.
 
 Every value passes through the arithmetic it gets on the wire: poses through a PoseStamped's unit quaternion
@@ -58,7 +58,8 @@ def experiment_graph(directory: Path, parameters: dict[str, dict], backend: str 
 @dataclass
 class Trace:
     """Per tick (N,): stamps [ns]; the joint states (encoder angles, rotor velocities), the voltages held over the
-    tick that ends at each stamp and the commands that answer it (N, 6) [V]; x_d, x_c, x_r (N, 6); theta_r (N, 6);
+    tick that ends at each stamp and the commands that answer it (N, 6) [V]; x_d, x_c, x_r (N, 6); theta_r and the
+    supervisor's joint effort [N m] (N, 6);
     the F/T reading (N, 6, NaN without a sensor) and the true contact force (N, 3, NaN without contact model). Not
     on DDS: the true plate pose, rotor and arm angles (N, 6; NaN on the motor model), each loop's phase (N, 6,
     index into PHASES) and the impedance's B_d and K_d (N, 6).
@@ -73,6 +74,7 @@ class Trace:
     current: list = field(default_factory=list)
     reference: list = field(default_factory=list)
     joint_reference: list = field(default_factory=list)
+    effort: list = field(default_factory=list)
     wrench: list = field(default_factory=list)
     true_force: list = field(default_factory=list)
     true_pose: list = field(default_factory=list)
@@ -149,6 +151,7 @@ class ClosedLoop:
         x_r = sup.step(t, t)
         self.trials += sup.ended
         sup.ended.clear()
+        effort = sup.effort if x_r is not None else np.zeros(6)   # as the supervisor publishes it with x_r
         if x_r is None:
             x_r = sup.held_reference()
         x_r = wire_pose(x_r)
@@ -161,6 +164,8 @@ class ClosedLoop:
         voltage = np.empty(6)
         for i, ctrl in enumerate(self.motors):
             ctrl.set_reference(float(ref_pos[i]), 0.0 if ref_vel is None else float(ref_vel[i]), t, t)
+            if ctrl.volts_per_torque:
+                ctrl.set_effort(float(effort[i]), t)
             v = ctrl.step(t, float(theta[i]), t)
             if v is None:
                 raise RuntimeError(f"tick {self.tick}: {names.JOINT_NAMES[i]} does not command ({ctrl.status})")
@@ -174,6 +179,7 @@ class ClosedLoop:
         tr.current.append(x_c)
         tr.reference.append(x_r)
         tr.joint_reference.append(ref_pos)
+        tr.effort.append(effort)
         tr.wrench.append(wrench)
         tr.true_force.append(plant.contact_force() if self.multibody else np.full(3, np.nan))
         tr.true_pose.append(plant.plate_pose() if self.multibody else np.full(6, np.nan))

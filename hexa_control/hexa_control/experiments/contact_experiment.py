@@ -27,6 +27,7 @@ from hexa_sim.environment import Environment
 from hexa_sim.plant_params import PlantParams
 
 from ..approach import ApproachParams
+from ..force_loop import ForceLoopParams
 from ..hybrid import SupervisorParams
 from ..ilc import IlcParams, IterationLog
 from ..impedance import ImpedanceParams, impedance_defaults
@@ -97,16 +98,23 @@ class ContactConfig:
     safety: SafetyParams = field(default_factory=lambda: SafetyParams(collision_force=100.0))
     supervisor: SupervisorParams = field(default_factory=SupervisorParams)
     approach: ApproachParams = field(default_factory=ApproachParams)
+    force_loop: ForceLoopParams = field(default_factory=ForceLoopParams)
     ft_noise_scale: float = 1.0
 
 
 def config_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: IlcParams) -> dict[str, dict]:
     """The sim graph's parameters ({node: {name: value}}) of ``setup`` but its trials: the plant's obstacle and F/T
-    noise, the supervisor's impedance, learning, safety and approach.
+    noise, the supervisor's impedance, learning, safety, approach and force loop (the motor path: the PIDs take its
+    joint effort).
     """
-    return {"hexa_plant": PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale},
-            "hexa_supervisor": (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
-                                | to_values(setup.supervisor) | to_values(setup.approach))}
+    plant = PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale}
+    params = {"hexa_plant": plant,
+              "hexa_supervisor": (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
+                                  | to_values(setup.supervisor) | to_values(setup.approach)
+                                  | to_values(setup.force_loop))}
+    if setup.force_loop.force_path == "motor":
+        params |= {f"motor_{i}_pid": {"effort_input": True} for i in range(1, 7)}
+    return params
 
 
 def contact_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: IlcParams,
@@ -114,7 +122,7 @@ def contact_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: Il
     """The sim graph's parameters ({node: {name: value}}) of ``trials`` trials of ``setup``."""
     params = setup.trial.parameters(load_geometry().home_pose, trials)
     for node, values in config_parameters(setup, impedance, ilc).items():
-        params[node] |= values
+        params[node] = params.get(node, {}) | values
     return params
 
 

@@ -47,9 +47,13 @@ from .report import (
     resample,
     save_image,
 )
-from .touch_task import TouchResult, TouchTask, run_touch
+from .touch_task import TouchResult, TouchTask, below_tool, run_touch, tool_at_rest
 
 GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the learning run through the graph
+# the touch task's runs (depth below the resting tool [m], the obstacle, the force path); the first two: touch.png
+DEMO_TOUCH = ((0.003, {"stiffness": 50000.0}, "impedance"), (0.003, {"stiffness": 50000.0}, "motor"),
+              (0.003, {"stiffness": 200000.0}, "motor"), (0.001, {"stiffness": 5000.0}, "motor"),
+              (0.003, {"kind": "slope", "slope": 0.15, "stiffness": 5000.0}, "motor"))
 
 
 def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]:
@@ -127,20 +131,35 @@ def run_plant_experiments(report_dir: Path) -> None:
         save_image(report_dir / "pybullet_robot.png", plant.render(640, 480))
 
 
+def format_touch_rows(runs: list[tuple[float, TouchResult]]) -> str:
+    """Iteration 15 (the last) of each (depth [m], run): its obstacle, force path and figures, one row each."""
+    head = ("obstacle                         depth  path       peak true [N]  final [N]  contact share  losses  "
+            "rest [mm]")
+    rows = []
+    for depth, result in runs:
+        env, r = result.task.environment, result.records[-1]
+        name = f"{env.kind} {env.stiffness:g} N/m" + (f", {env.slope:g} rad" if env.kind == "slope" else "")
+        rows.append(f"{name:32s} {depth * 1e3:4.1f}  {result.task.force_path:9s} "
+                    f"{r.peak_force:14.2f} {r.final_force:10.3f} {r.contact_share_final:14.0%} {r.contact_losses:7d} "
+                    f"{r.rest_error * 1e3:10.2f}")
+    return "\n".join([head, *rows])
+
+
 def format_touch(result: TouchResult) -> str:
     """The touch task's records as a table."""
     env = result.task.environment
     head = (f"{env.kind} obstacle at {env.height * 1e3:.1f} mm, {env.stiffness:g} N/m; f_d = "
             f"{result.task.force_desired} N; {result.task.law} law from {result.task.initial:g}; "
-            f"{result.task.approach} approach\n"
-            "  it  B_d [N s/m]  K_d [N/m]  peak true [N]  peak F/T [N]  final [N]  contact share  losses")
+            f"{result.task.approach} approach, force path {result.task.force_path}\n"
+            "  it  B_d [N s/m]  K_d [N/m]  peak true [N]  peak F/T [N]  final [N]  contact share  losses  rest [mm]")
     rows = [f"{r.iteration:4d} {r.damping:12.1f} {r.stiffness:10.1f} {r.peak_force:14.2f} {r.peak_force_ft:13.2f} "
-            f"{r.final_force:10.3f} {r.contact_share_final:14.0%} {r.contact_losses:7d}" for r in result.records]
+            f"{r.final_force:10.3f} {r.contact_share_final:14.0%} {r.contact_losses:7d} {r.rest_error * 1e3:10.2f}"
+            for r in result.records]
     return "\n".join([head, *rows])
 
 
 def write_index(folder: Path, helix: tuple[float, float], position: dict, contact: dict, graph_trials: list,
-                differing: list[int], touch: TouchResult, wall: float) -> Path:
+                differing: list[int], touch: list[tuple[float, TouchResult]], wall: float) -> Path:
     """report/index.md: the tables (ours beside the paper's) and the figures of this run."""
     study = position["study"]
     table3 = study.helix
@@ -196,10 +215,15 @@ The {GRAPH_SET[0]} law from B_d^1 = K_d^1 = {GRAPH_SET[1]:g} through the lockste
 ```
 
 ## The touch task (`hexa experiment touch`, beyond the paper)
-The guarded approach learns where the surface is and how fast to meet it, then holds f_d (docs/control.md "The touch";
-`touch.png`: the force over iterations 1, 5 and 15, and the figures per iteration):
+The guarded approach learns where the surface is; the force loop at the motors (the touch task's default) or the
+paper's position-based impedance then holds f_d = 0.3 N (docs/control.md "The touch" and "The force path"). Iteration
+15 of each obstacle (depth below the resting tool), `touch.png`: both paths on 50 000 N/m, iterations 1 and 15:
 ```
-{format_touch(touch)}
+{format_touch_rows(touch)}
+```
+Per iteration, the force loop on 50 000 N/m:
+```
+{format_touch(touch[1][1])}
 ```
 
 ## The operator panel (Fig. 13 in the browser)
@@ -258,10 +282,13 @@ def main(argv: list[str] | None = None) -> None:
     for f in panel_screenshots(args.report, config_parameters(ContactConfig(), impedance, IlcParams(law=GRAPH_SET[0]))):
         print(f"report: {f.resolve()}")
     print()
-    print("the touch task (hexa experiment touch, its defaults) ...", flush=True)
-    touch = run_touch(TouchTask())
-    print(format_touch(touch))
-    plot_touch(args.report / "touch.png", touch)
+    print("the touch task (hexa experiment touch) on stiff obstacles, by both force paths ...", flush=True)
+    resting = tool_at_rest()
+    touch = [(depth, run_touch(TouchTask(environment=below_tool(depth, resting, **env), force_path=path)))
+             for depth, env, path in DEMO_TOUCH]
+    print(format_touch_rows(touch))
+    plot_touch(args.report / "touch.png", {"position-based impedance (the paper's path)": touch[0][1],
+                                           "force loop at the motors": touch[1][1]})
     print(f"report: {(args.report / 'touch.png').resolve()}")
     index = write_index(args.report, helix, position, contact, graph_trials, differing, touch,
                         time.monotonic() - t0)

@@ -212,27 +212,22 @@ def plot_ilc_parameters(path: Path, runs: dict) -> None:
     _save(fig, path)
 
 
-def plot_touch(path: Path, result, shown=(1, 5, 15)) -> None:
-    """The touch task (``result`` a touch_task.TouchResult): F_z (F/T) and the true contact force over the trial
-    of the ``shown`` iterations; the peak and final force per iteration beside f_d.
+def plot_touch(path: Path, results: dict, shown=(1, 15)) -> None:
+    """The touch task on one obstacle by each force path (``results``: {label: touch_task.TouchResult}), side by side:
+    F_z of the F/T reading (thin) and of the true contact (thick) over the trial of the ``shown`` iterations.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(14, 4.5))
-    for k in shown:
-        trace = result.ilc.traces.get(k)
-        if trace is None:
-            continue
-        line, = axes[0].plot(trace.time, trace.force[:, 2], lw=0.6, alpha=0.7, label=f"iteration {k}: F/T")
-        axes[0].plot(trace.time, trace.true_force[:, 2], lw=1.2, color=line.get_color(), label=f"iteration {k}: true")
-    axes[0].axhline(result.task.force_desired, color="k", lw=0.6, ls="--")
-    axes[0].set(xlabel="t [s]", ylabel="F_z on the plate [N]", title="force over the trial (dashed: f_d)")
-    its = [r.iteration for r in result.records]
-    axes[1].plot(its, [r.peak_force for r in result.records], marker=".", label="peak of the first contact (true)")
-    axes[1].plot(its, [r.final_force for r in result.records], marker=".", label="final (F/T, last 0.5 s)")
-    axes[1].plot(its, [r.contact_share_final for r in result.records], marker=".", ls=":",
-                 label="contact share of the last 1 s")
-    axes[1].axhline(result.task.force_desired, color="k", lw=0.6, ls="--")
-    axes[1].set(xlabel="iteration", ylabel="force [N] | share", title="per iteration (dashed: f_d)")
-    for ax in axes:
+    fig, axes = plt.subplots(1, len(results), figsize=(7 * len(results), 4.5), sharey=True, squeeze=False)
+    for ax, (label, result) in zip(axes[0], results.items(), strict=True):
+        for k in shown:
+            trace = result.ilc.traces.get(k)
+            if trace is None:
+                continue
+            line, = ax.plot(trace.time, trace.force[:, 2], lw=0.5, alpha=0.5, label=f"iteration {k}: F/T")
+            ax.plot(trace.time, trace.true_force[:, 2], lw=1.4, color=line.get_color(), label=f"iteration {k}: true")
+        ax.axhline(result.task.force_desired, color="k", lw=0.6, ls="--")
+        env = result.task.environment
+        ax.set(xlabel="t [s] from the trial's start", ylabel="F_z on the plate [N]", ylim=(-0.5, 5.0),
+               title=f"{label}: {env.kind} {env.stiffness:g} N/m (dashed: f_d)")
         ax.legend(fontsize=7)
     _save(fig, path)
 

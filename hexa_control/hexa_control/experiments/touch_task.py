@@ -20,21 +20,24 @@ from hexa_kinematics import HexaKinematics
 from hexa_sim.environment import Environment
 
 from ..approach import ApproachParams
+from ..force_loop import ForceLoopParams
 from ..ilc import IlcParams
 from .closed_loop import ClosedLoop
 from .contact_experiment import SETTLE, ContactConfig, IlcRun, TrialRun, contact_parameters, run_ilc, z_impedance
 
-__all__ = ["FINAL_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool", "tool_at_rest",
-           "touch_record", "touch_config", "run_touch"]
+__all__ = ["FINAL_WINDOW", "REST_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool",
+           "tool_at_rest", "touch_record", "touch_config", "run_touch"]
 
 FINAL_WINDOW = 0.5   # [s] at the end of a trial: the final force is F_z's mean over it (as the learning's)
+REST_WINDOW = 0.5    # [s] at the start of a trial, at rest at home after the last touch (TouchTrial.hold)
 SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged over it
 
 
 @dataclass(frozen=True)
 class TouchTask:
     """The obstacle, f_d [N] (up on the plate), the learning law, the iterations, B_d^1 = K_d^1 in the paper's
-    units (N s/mm, N/mm) and the force axis's approach (hexa_control.approach.APPROACH_MODES).
+    units (N s/mm, N/mm), the force axis's approach (hexa_control.approach.APPROACH_MODES) and its force path
+    (hexa_control.force_loop.FORCE_PATHS: 'motor', below the position loops, by default).
     """
 
     environment: Environment = field(default_factory=lambda: Environment(kind="flat", height=-0.337))
@@ -43,6 +46,12 @@ class TouchTask:
     iterations: int = 15
     initial: float = 1.0
     approach: str = "guarded"
+    force_path: str = "motor"
+
+    def __post_init__(self) -> None:
+        if self.force_path == "motor" and self.approach != "guarded":
+            raise ValueError(f"force path 'motor' needs the guarded approach, got {self.approach!r} (use "
+                             "--force-path impedance for the paper's)")
 
 
 @dataclass(frozen=True)
@@ -50,7 +59,8 @@ class TouchRecord:
     """One iteration, z only, SI: the B_d [N s/m] and K_d [N/m] it ran with; the largest |F_z| of the true contact
     force during the first contact [N] (and of the F/T reading, ``peak_force_ft``); the F/T F_z's mean over the
     last FINAL_WINDOW [N]; the share of the last SHARE_WINDOW in contact; how many times contact was lost after the
-    first touch. F_z of the F/T reading is in {O}.
+    first touch; ``rest_error`` the largest |z of x_c - x_d| [m] over the first REST_WINDOW of the trial, at rest at
+    home after the last touch (free space: the plate back at x_d). F_z of the F/T reading is in {O}.
     """
 
     iteration: int
@@ -61,6 +71,7 @@ class TouchRecord:
     contact_share_final: float
     contact_losses: int
     peak_force_ft: float
+    rest_error: float
 
 
 def tool_at_rest(kinematics: HexaKinematics | None = None) -> float:
@@ -88,6 +99,7 @@ def touch_record(iteration: int, damping: float, stiffness: float, run: TrialRun
     """The record of one trial: the iteration, the B_d [N s/m] and K_d [N/m] of z it ran with, its trace ``run``."""
     contact = np.linalg.norm(run.true_force, axis=1) > 0.0
     fz = run.force[:, 2]
+    rest = run.time < REST_WINDOW - 1e-9
     period = float(run.time[1] - run.time[0])
     end = float(run.time[-1]) + period
     peak, peak_ft, losses = 0.0, 0.0, 0
@@ -101,7 +113,8 @@ def touch_record(iteration: int, damping: float, stiffness: float, run: TrialRun
     return TouchRecord(iteration=iteration, damping=damping, stiffness=stiffness, peak_force=peak,
                        final_force=float(fz[run.time >= end - FINAL_WINDOW - 1e-9].mean()),
                        contact_share_final=float(contact[run.time >= end - SHARE_WINDOW - 1e-9].mean()),
-                       contact_losses=losses, peak_force_ft=peak_ft)
+                       contact_losses=losses, peak_force_ft=peak_ft,
+                       rest_error=float(np.abs(run.current[rest, 2] - run.desired[rest, 2]).max()))
 
 
 @dataclass(frozen=True)
@@ -115,8 +128,9 @@ class TouchResult:
 
 
 def touch_config(task: TouchTask) -> ContactConfig:
-    """The contact setup of the task: the touch trial, its obstacle and its approach."""
-    return ContactConfig(environment=task.environment, approach=ApproachParams(approach=task.approach))
+    """The contact setup of the task: the touch trial, its obstacle, its approach and its force path."""
+    return ContactConfig(environment=task.environment, approach=ApproachParams(approach=task.approach),
+                         force_loop=ForceLoopParams(force_path=task.force_path))
 
 
 def run_touch(task: TouchTask, progress=None, kinematics: HexaKinematics | None = None) -> TouchResult:

@@ -24,6 +24,7 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from rclpy.node import Node
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
 
@@ -46,6 +47,7 @@ from hexa_msgs_py.node import OK, Drops, ServiceThread, declare_clock, diagnosti
 from hexa_msgs_py.params import declare
 
 from ..approach import ApproachParams
+from ..force_loop import ForceLoopParams
 from ..hybrid import SupervisorParams
 from ..ilc import IlcParams
 from ..impedance import ImpedanceParams
@@ -70,8 +72,9 @@ class HybridSupervisorNode(Node):
         ilc = declare(self, IlcParams, on_change=lambda p: self.core.set_learning_params(p)).value
         safety = declare(self, SafetyParams, on_change=lambda p: self.core.set_safety_params(p)).value
         sup = declare(self, SupervisorParams, on_change=lambda p: self.runtime.set_supervisor_params(p)).value
-        approach = declare(self, ApproachParams, on_change=lambda p: self.core.set_approach_params(p)).value
-        self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin, approach)
+        approach = declare(self, ApproachParams, on_change=self._on_approach).value
+        force_loop = declare(self, ForceLoopParams, on_change=lambda p: self.core.set_force_loop_params(p)).value
+        self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin, approach, force_loop)
         self.core = self.runtime.core
         self._impedance = imp
         self._sync = StampSync(("desired", "current", "wrench"))
@@ -83,6 +86,9 @@ class HybridSupervisorNode(Node):
         self._box = plausible_pose_box(kin.geometry.workspace_box)   # no pose, desired or measured, lies outside
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
+        # the motor force path's torques ride beside x_r, one message per x_r (the PIDs' effort_input waits for it)
+        self._pub_effort = self.create_publisher(JointState, names.JOINT_EFFORT, qos.STATE_QOS) \
+            if force_loop.force_path == "motor" else None
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
         self._pub_fe = self.create_publisher(WrenchStamped, "~/force_error", qos.STATE_QOS)
         self._pub_iter = self.create_publisher(DiagnosticArray, "~/iteration", qos.DIAGNOSTICS_QOS)
@@ -105,6 +111,12 @@ class HybridSupervisorNode(Node):
         self.create_timer(1.0, self._publish_diagnostics)
 
     # --- parameters ---------------------------------------------------------------------------------------
+    def _on_approach(self, approach: ApproachParams) -> None:
+        try:
+            self.core.set_approach_params(approach)
+        except ValueError as err:   # follow under the motor force path: the approach is kept
+            self.get_logger().error(f"approach not changed: {err}")
+
     def _on_impedance(self, imp: ImpedanceParams) -> None:
         old = self._impedance
         self._impedance = imp
@@ -175,7 +187,7 @@ class HybridSupervisorNode(Node):
         if name == "wrench" and not self.runtime.force_axes:
             return   # position control only: the step does not wait for the F/T, so it never uses it
         if (repeat := self._answer.repeat(key)) is not None:
-            self._pub_ref.publish(repeat[0])
+            self._publish(*repeat)
             return
         self._sync.required = ("desired", "current", "wrench") if self.runtime.force_axes else ("desired", "current")
         inputs = self._sync.put(name, key, value)
@@ -204,13 +216,21 @@ class HybridSupervisorNode(Node):
         while self.runtime.ended:
             self._publish_iteration(self.runtime.ended.pop(0))
         msg = pose_to_msg(x_r, stamp)
-        self._answer.store(stamp_to_ns(stamp), msg)
-        self._pub_ref.publish(msg)
+        effort = None if self._pub_effort is None else JointState(
+            header=msg.header, name=list(names.JOINT_NAMES), effort=self.runtime.effort.tolist())
+        self._answer.store(stamp_to_ns(stamp), msg, effort)
+        self._publish(msg, effort)
         if self.runtime.force_axes:
             self._pub_fe.publish(wrench_to_msg(self.core.state.force_error, stamp, "task"))
             if now - self._impedance_published >= IMPEDANCE_PERIOD:
                 self._impedance_published = now
                 self._publish_impedance()
+
+    def _publish(self, reference: PoseStamped, effort: JointState | None) -> None:
+        """The joint effort first: a PID waiting for both in lockstep commands on the second."""
+        if effort is not None:
+            self._pub_effort.publish(effort)
+        self._pub_ref.publish(reference)
 
     def _hold(self) -> None:
         """Wall clock: while steps are refused or stopped (stale inputs, a refused reference), republish the held x_r
@@ -224,7 +244,9 @@ class HybridSupervisorNode(Node):
         # every tick: the timer keeps the period (a check of the time since the last republish against the same
         # period would skip each tick that fires a little early, down to half the rate)
         if self.runtime.holding and held is not None:
-            self._pub_ref.publish(pose_to_msg(held, self.get_clock().now().to_msg()))
+            msg = pose_to_msg(held, self.get_clock().now().to_msg())
+            self._publish(msg, None if self._pub_effort is None else JointState(
+                header=msg.header, name=list(names.JOINT_NAMES), effort=[0.0] * names.N_MOTORS))
 
     def _publish_impedance(self) -> None:
         st = self.core.state

@@ -15,6 +15,8 @@ latched) says whether the motors are powered; a graph without it (the sim graph)
 """
 from __future__ import annotations
 
+import math
+
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -58,10 +60,11 @@ class MotorPidNode(Node):
         loop = declare(self, LoopParams, MotorController.loop_defaults(motors),
                        on_change=lambda p: self.core.loop.set_params(loop=p)).value
         following = declare(self, FollowingErrorParams, on_change=self._on_following).value
-        self.core = MotorController(pid, loop, selection.hold_at_start, selection.hold_on_timeout, following)
+        self.core = MotorController(pid, loop, selection.hold_at_start, selection.hold_on_timeout, following,
+                                    *MotorController.effort_gain(motors, selection))
         self._trips = 0   # the trips acted on (logged, e-stop called)
         self._estop = self.create_client(Trigger, selection.estop_service) if selection.estop_service else None
-        self._sync = StampSync(("measurement", "reference"))
+        self._sync = StampSync(("measurement", "reference") + (("effort",) if selection.effort_input else ()))
         self._answer = LastAnswer()
         self._drops = Drops(self)
         low, high = load_geometry().limits.arm_angle   # the arm's mechanical stops
@@ -72,6 +75,8 @@ class MotorPidNode(Node):
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         self.create_subscription(JointState, names.JOINT_REFERENCE, self._on_reference, qos.STATE_QOS)
         self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, qos.STATE_QOS)
+        if selection.effort_input:
+            self.create_subscription(JointState, names.JOINT_EFFORT, self._on_effort, qos.STATE_QOS)
         self.create_subscription(Bool, names.MOTORS_ENABLED, lambda msg: self.core.set_powered(msg.data),
                                  qos.LATCHED_QOS)
         self.create_service(Trigger, "~/reset_fault", self._reset_fault)
@@ -108,6 +113,25 @@ class MotorPidNode(Node):
         else:
             self.core.set_reference(*picked, stamp_to_seconds(msg.header.stamp), now)
 
+    def _on_effort(self, msg: JointState) -> None:
+        now = None if self.lockstep else now_seconds(self)
+        try:
+            carried = tuple(msg.name)
+            if self.joint not in carried or len(msg.effort) != len(carried):
+                raise MessageError(f"need an effort for {self.joint}, got names {list(carried)} and "
+                                   f"{len(msg.effort)} efforts")
+            torque = float(msg.effort[carried.index(self.joint)])
+            if not math.isfinite(torque):
+                raise MessageError(f"non-finite effort {torque} for {self.joint}")
+            if now is not None:
+                check_stamp(msg.header.stamp, now)
+        except MessageError as err:
+            return self._drops("joint effort", err)
+        if self.lockstep:
+            self._arrived(msg, "effort", torque)
+        else:
+            self.core.set_effort(torque, now)
+
     def _on_measurement(self, msg: JointState) -> None:
         now = None if self.lockstep else now_seconds(self)
         picked = self._pick(msg, "joint state", now)
@@ -118,7 +142,7 @@ class MotorPidNode(Node):
         else:
             self._command(msg, picked[0], now)
 
-    def _arrived(self, msg: JointState, name: str, picked: tuple[float, float]) -> None:
+    def _arrived(self, msg: JointState, name: str, picked) -> None:
         """Lockstep: command once the tick's measurement and reference are both in; a re-sent tick gets the same
         answer again.
         """
@@ -131,6 +155,8 @@ class MotorPidNode(Node):
         if inputs is not None:
             t = stamp_to_seconds(msg.header.stamp)
             self.core.set_reference(*inputs["reference"][1], t, t)
+            if "effort" in inputs:
+                self.core.set_effort(inputs["effort"][1], t)
             measured = inputs["measurement"]
             self._command(measured[0], measured[1][0], t)
 

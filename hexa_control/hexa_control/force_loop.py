@@ -1,0 +1,144 @@
+"""The force loop below the position loops (beyond the paper; OUR CHOICE, docs/control.md "The force path").
+
+The paper's impedance (eq. 25) is position based: its compliance offset x_i moves the position loops' reference,
+so the force can change only where an encoder count flips (about 0.75 mm of plate z) and the gearbox friction
+(about +-8 N at the plate) holds whatever force that left. With ``force_path`` ``motor`` the guarded force axes
+(translational, f_d != 0: hexa_control.approach) are force controlled at the motors' voltage instead, from the
+moment the reference comes within ``engage_margin`` of the surface the guarded approach learnt (or touches),
+while x_d asks for a move toward the surface:
+
+* out of contact (before the touch, or after the low-passed force fell below half ``touch_force``: a lift-off),
+  the reference of the axis moves from x_c toward the learnt surface, decelerating at ``engage_deceleration`` to
+  ``engage_speed`` at ``creep_height`` above it, carried by the position loops (their integrals held, below) and
+  the friction compensation toward the surface: a slow last approach, where the loops' integrals would charge
+  through the friction band and slip a count; w is 0;
+* in contact (the low-passed force above ``touch_force``: the approach's touch), the force error f_e = f_d - f_a
+  (task frame, eq. 25's) drives a PI law on the wrench the motors add to the plate, w = -(k_p f_e + k_i int f_e
+  dt), clamped to ``force_limit`` (the integral stops there: anti-windup) and rate limited to ``force_rate``;
+* the wrench becomes a torque per arm through the Jacobian's transpose, tau = J^T w with J the plate twist per
+  arm rate (J_x^-1 diag(J_theta), hexa_kinematics), plus a Coulomb friction compensation
+  tau_c,i tanh(f_e / ``friction_band``) sign((J^T u)_i) in the direction the error asks the arm to move
+  (``friction_compensation`` x motors.yaml's gearbox friction: the sysid's Coulomb voltage is 0.31-0.35 V of the
+  0.36 V it models); before the touch ``approach_compensation`` toward the surface;
+* the position loops must not fight it: on the touched axes the reference follows x_c (FK of the encoders)
+  through a low-pass of ``reference_cutoff_hz``, so the position error has no steady component along them (the
+  lag acts as damping), and while a joint effort acts the PIDs hold their integrals (hexa_control.motor_controller);
+* disengaged (released, a collision, a hold), the wrench goes to 0 at the rate limit and the integral restarts.
+
+The motor PID node turns tau into volts (V = R tau / K of motors.yaml's DC model at standstill) and adds it to
+its PID's output within the voltage limit. Units: N, N m, s; the task frame of the impedance.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexa_msgs_py.spec import spec
+
+__all__ = ["FORCE_PATHS", "ForceLoopParams", "ForceLoop"]
+
+FORCE_PATHS = ("impedance", "motor")
+_FULL = 20.0   # tanh(20) = 1: the whole compensation
+
+
+@dataclass(frozen=True)
+class ForceLoopParams:
+    force_path: str = spec("impedance", "force axes: 'impedance' (eq. 25 through the position loops, the paper's) "
+                                        "or 'motor' (a force loop on the motors' voltage; needs approach guarded "
+                                        "and the PIDs' effort_input)",
+                           choices=FORCE_PATHS, read_only=True)
+    force_kp: float = spec(0.5, "motor path: proportional gain of the wrench on the force error [N/N]", low=0.0,
+                           high=20.0)
+    force_ki: float = spec(15.0, "motor path: integral gain of the wrench on the force error [1/s]", low=0.0,
+                           high=1000.0)
+    force_limit: float = spec(10.0, "motor path: |w| per axis at most [N] (the integral stops there)", low=0.0,
+                              high=200.0)
+    force_rate: float = spec(200.0, "motor path: |dw/dt| per axis at most [N/s]", low=0.1, high=1e5)
+    friction_compensation: float = spec(0.95, "motor path: Coulomb compensation in contact, share of motors.yaml's "
+                                              "gearbox friction torque", low=0.0, high=2.0)
+    approach_compensation: float = spec(1.2, "motor path: ... before the touch, toward the surface (above 1: the "
+                                             "position loops brake the plate to the reference, no stick-slip)",
+                                        low=0.0, high=2.0)
+    friction_band: float = spec(0.2, "motor path: the compensation's tanh width in the force error [N]", low=1e-3,
+                                high=50.0)
+    engage_margin: float = spec(1.5e-3, "motor path: engage this far above the learnt surface [m] (x_c of the "
+                                         "encoders lies about 1.3 mm above the plate's true height at rest: the "
+                                         "gearboxes' play and the loops' static error)", low=0.0, high=0.05)
+    engage_speed: float = spec(6e-4, "motor path: engaged before the touch, the reference moves toward the surface "
+                                     "at least this fast [m/s] ...", low=1e-6, high=0.05)
+    engage_deceleration: float = spec(0.02, "... decelerating at this [m/s^2] to engage_speed ...", low=1e-4,
+                                      high=10.0)
+    creep_height: float = spec(4e-4, "... at this height above the learnt surface [m]", low=0.0, high=0.02)
+    reference_cutoff_hz: float = spec(2.0, "motor path: on the engaged axes the reference follows x_c through this "
+                                           "low-pass [Hz]", low=0.01, high=100.0)
+
+
+class ForceLoop:
+    """The wrench of the force axes the motors add (task frame), for the axes ``engaged`` each step."""
+
+    def __init__(self, params: ForceLoopParams) -> None:
+        self.params = params
+        self.wrench = np.zeros(6)      # w [N, N m] in the task frame
+        self.integral = np.zeros(6)    # the integral part of w [N]
+        self.follow: np.ndarray | None = None   # the engaged axes' reference: x_c low-passed [m]
+        self.engaged = np.zeros(6, dtype=bool)
+        self.contact = np.zeros(6, dtype=bool)
+        self._drive = np.zeros(6)   # the error the compensation's direction follows, in bands
+        self._compensation = np.zeros(6)
+
+    @property
+    def motor(self) -> bool:
+        return self.params.force_path == "motor"
+
+    def reset(self) -> None:
+        self.wrench[:] = 0.0
+        self.integral[:] = 0.0
+        self.follow = None
+        self.engaged[:] = False
+        self.contact[:] = False
+        self._drive = np.zeros(6)
+        self._compensation = np.zeros(6)
+
+    def step(self, engaged: np.ndarray, pressed: np.ndarray, touch_force: float, direction: np.ndarray,
+             surface: np.ndarray, force_error: np.ndarray, current: np.ndarray, dt: float) -> np.ndarray:
+        """The wrench w of this step (task frame, 6) on the ``engaged`` axes (6 bools) for the force error f_e and x_c
+        (task frame); u = ``direction`` is the way the surface pushes the plate and ``pressed`` the low-passed force
+        along u [N]. An engaged axis is in contact (:attr:`contact`) from ``pressed`` > ``touch_force`` until it falls
+        below half of it. Out of contact its reference (:attr:`follow`) moves from x_c toward the learnt
+        ``surface`` at sqrt(2 ``engage_deceleration`` (h - ``creep_height``)) at height h above it, and at
+        ``engage_speed`` at the least, and w is 0 (the position loops, their integrals held, and the friction
+        compensation carry the plate): the approach, and after a lift-off the way back; in contact, the force loop,
+        and the reference follows x_c through the low-pass. Axes not engaged decay to 0 at the rate limit.
+        """
+        p = self.params
+        engaged = np.asarray(engaged, dtype=bool)
+        self.contact = engaged & np.where(self.contact, pressed >= touch_force / 2, pressed > touch_force)
+        touched = self.contact
+        started = engaged & ~self.engaged
+        if self.follow is None:
+            self.follow = current.copy()
+        self.follow[started] = current[started]
+        alpha = 1.0 - math.exp(-2.0 * math.pi * p.reference_cutoff_hz * dt)
+        height = np.nan_to_num(direction * (self.follow - surface), nan=0.0)
+        speed = np.sqrt(2.0 * p.engage_deceleration * np.maximum(height - p.creep_height, 0.0))
+        ramp = self.follow - direction * np.maximum(speed, p.engage_speed) * dt
+        self.follow = np.where(touched, self.follow + alpha * (current - self.follow), np.where(engaged, ramp, current))
+        self._drive = np.where(touched, force_error / p.friction_band, _FULL)   # before the touch: toward the surface
+        self._compensation = np.where(touched, p.friction_compensation, p.approach_compensation)
+        self.integral = np.where(touched, np.clip(self.integral + p.force_ki * force_error * dt, -p.force_limit,
+                                                  p.force_limit), 0.0)
+        target = np.where(touched, -np.clip(p.force_kp * force_error + self.integral, -p.force_limit, p.force_limit),
+                          0.0)
+        step = p.force_rate * dt
+        self.wrench = self.wrench + np.clip(target - self.wrench, -step, step)
+        self.engaged = engaged
+        return self.wrench.copy()
+
+    def friction(self) -> np.ndarray:
+        """The Coulomb compensation of the last step per axis (task frame, 6), in gearbox friction torques, where
+        engaged: in contact -``friction_compensation`` tanh(f_e / ``friction_band``) (a force too small presses
+        further), before the touch ``approach_compensation`` toward the surface.
+        """
+        return np.where(self.engaged, -self._compensation * np.tanh(self._drive), 0.0)

@@ -1,0 +1,182 @@
+"""The force path below the position loops (hexa_control.force_loop): the loop's limits, the wrench's way to the arms
+through J^T, the supervisor's safety on it, and the PID's torque-to-voltage step.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexa_control.force_loop import ForceLoop, ForceLoopParams
+from hexa_control.motor_controller import MotorController
+from hexa_control.pid import PidParams
+from hexa_control.position_loop import LoopParams
+from hexa_control.supervisor_runtime import SupervisorRuntime
+from hexa_description import load_motors
+from hexa_kinematics import HexaKinematics
+
+DT = 0.005
+Z = np.array([False, False, True, False, False, False])
+
+
+UP = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])   # u: the surface pushes the plate up
+BELOW = np.full(6, -0.01)   # the learnt surface, 10 mm below
+
+
+def run(loop: ForceLoop, error: float, seconds: float, engaged=Z, pressed: float = 1.0) -> list[float]:
+    """w_z over ``seconds`` of a constant force error [N], in contact (``pressed`` above the 0.2 N touch force)."""
+    out = []
+    for _ in range(int(round(seconds / DT))):
+        out.append(float(loop.step(engaged, np.where(Z, pressed, 0.0), 0.2, UP, BELOW, np.where(Z, error, 0.0),
+                                   np.zeros(6), DT)[2]))
+    return out
+
+
+def test_the_integral_stops_at_the_limit_and_leaves_it_at_once_when_the_error_turns():
+    p = ForceLoopParams(force_path="motor", force_kp=0.0, force_ki=10.0, force_limit=2.0)
+    loop = ForceLoop(p)
+    w = run(loop, 1.0, 10.0)   # a force too small for 10 s: it would wind up to -100 N without the clamp
+    assert min(w) == pytest.approx(-2.0) and w[-1] == pytest.approx(-2.0)
+    back = run(loop, -1.0, 0.5)
+    # from the limit the integral comes back at k_i |f_e| = 10 N/s: through 0 after 0.2 s, not after 10 s
+    crossing = next(k for k, v in enumerate(back) if v > 0.0) * DT
+    assert crossing == pytest.approx(0.2, abs=2 * DT)
+
+
+def test_the_wrench_is_rate_limited_and_decays_to_zero_at_that_rate_when_disengaged():
+    p = ForceLoopParams(force_path="motor", force_kp=5.0, force_ki=0.0, force_limit=10.0, force_rate=100.0)
+    loop = ForceLoop(p)
+    w = np.array(run(loop, 1.0, 0.2))   # a 5 N step asked at once
+    assert np.abs(np.diff(np.concatenate([[0.0], w]))).max() <= 100.0 * DT + 1e-12
+    assert w[-1] == pytest.approx(-5.0)
+    off = np.array(run(loop, 1.0, 0.2, engaged=np.zeros(6, dtype=bool)))
+    assert np.abs(np.diff(np.concatenate([[w[-1]], off]))).max() <= 100.0 * DT + 1e-12
+    assert off[-1] == 0.0 and loop.integral[2] == 0.0
+    assert not loop.friction().any()   # no compensation on an axis not engaged
+
+
+def test_out_of_contact_the_wrench_is_zero_and_the_reference_approaches_the_surface_decelerating():
+    """A lift-off (the low-passed force below half the touch force) hands the axis back to the approach: no push in
+    free space; the reference moves toward the learnt surface, fast far above it, at engage_speed near it.
+    """
+    p = ForceLoopParams(force_path="motor", force_kp=0.0, force_ki=10.0)
+    loop = ForceLoop(p)
+    run(loop, 0.3, 0.5)   # in contact, pressing
+    assert loop.contact[2] and loop.wrench[2] < 0.0
+    run(loop, 0.3, 0.1, pressed=0.15)   # below 0.2 but above half of it: still in contact (hysteresis)
+    assert loop.contact[2]
+    run(loop, 0.3, 0.1, pressed=0.05)
+    assert not loop.contact[2] and loop.wrench[2] == 0.0 and loop.integral[2] == 0.0
+    assert loop.friction()[2] == pytest.approx(-p.approach_compensation)   # toward the surface: down
+    surface = np.full(6, -0.005)
+    heights = []
+    for _ in range(400):
+        loop.step(Z, np.zeros(6), 0.2, UP, surface, np.where(Z, 0.3, 0.0), np.zeros(6), DT)
+        heights.append(loop.follow[2] - surface[2])
+    speed = -np.diff(heights) / DT
+    assert speed[0] == pytest.approx(np.sqrt(2 * p.engage_deceleration * (heights[0] - p.creep_height)), rel=0.02)
+    assert speed[-1] == pytest.approx(p.engage_speed) and heights[-1] < p.creep_height
+
+
+def test_in_contact_the_reference_follows_the_encoders_through_the_low_pass():
+    loop = ForceLoop(ForceLoopParams(force_path="motor", reference_cutoff_hz=2.0))
+    current = np.zeros(6)
+    pressed = np.where(Z, 1.0, 0.0)
+    loop.step(Z, pressed, 0.2, UP, BELOW, np.zeros(6), current, DT)
+    current = np.full(6, 1e-3)   # every axis moves 1 mm
+    for _ in range(int(0.5 / DT)):
+        loop.step(Z, pressed, 0.2, UP, BELOW, np.zeros(6), current, DT)
+    # the engaged axis lags as a first-order of 2 Hz (exp(-2 pi 2 0.5) = 0.2 % left); the others are x_c itself
+    assert loop.follow[2] == pytest.approx(1e-3 * (1.0 - np.exp(-2 * np.pi * 2.0 * 0.5)), rel=0.02)
+    assert np.array_equal(loop.follow[~Z], current[~Z])
+
+
+def test_the_twist_jacobian_maps_arm_rates_to_the_plate_twist():
+    """J theta' = the plate's twist, checked against IK finite differences along each translation at a tilted pose."""
+    kin = HexaKinematics()
+    pose = kin.geometry.home_pose + np.array([0.01, -0.005, -0.01, 0.05, -0.03, 0.02])
+    jac = kin.twist_jacobian(pose)
+    h = 1e-6
+    for axis in range(3):
+        step = np.zeros(6)
+        step[axis] = h
+        rates = (kin.inverse(pose + step) - kin.inverse(pose - step)) / (2 * h)
+        assert np.allclose(jac @ rates, np.eye(6)[axis], atol=1e-6)
+
+
+def motor_runtime(**values) -> tuple[SupervisorRuntime, HexaKinematics]:
+    kin = HexaKinematics()
+    base = {"selection": [0, 0, 1, 0, 0, 0], "force_desired": [0, 0, 0.3, 0, 0, 0], "approach": "guarded",
+            "force_path": "motor"}
+    return SupervisorRuntime.from_values(base | values, kin), kin
+
+
+def touch(runtime: SupervisorRuntime, home: np.ndarray, force: float, ticks: int, t0: float = 0.0) -> float:
+    t = t0
+    for k in range(ticks):
+        t = t0 + k * DT
+        runtime.set_desired(home + np.array([0, 0, -0.01, 0, 0, 0]), t)
+        runtime.set_current(home, t)
+        runtime.set_wrench(np.array([0, 0, force, 0, 0, 0]), t)
+        runtime.step(t, t)
+    return t
+
+
+def test_the_motor_path_presses_through_the_arms_and_stops_on_a_stale_reading_or_a_collision():
+    runtime, kin = motor_runtime()
+    home = kin.geometry.home_pose
+    t = touch(runtime, home, 0.5, 100)   # touched (0.5 N low-passed above 0.2 N)
+    assert runtime.core.approach.touched[2]
+    t = touch(runtime, home, 0.1, 40, t + DT)   # then too light: the loop presses down
+    effort = runtime.effort
+    down = kin.inverse(home - np.array([0, 0, 1e-4, 0, 0, 0])) - kin.inverse(home)
+    assert effort @ down > 0.0   # virtual work: the torques move the plate down
+    # the F/T reading goes stale: the hold gives no joint effort
+    runtime.set_current(home, t + 0.3)
+    assert runtime.stale(t + 0.3) and not runtime.effort.any()
+    # a collision: no joint effort either
+    runtime2, _ = motor_runtime()
+    t = touch(runtime2, home, 0.5, 100)
+    touch(runtime2, home, 150.0, 1, t + DT)
+    assert runtime2.core.safety.state == "collision" and not runtime2.effort.any()
+
+
+def test_the_motor_path_needs_a_guarded_approach():
+    with pytest.raises(ValueError, match="needs approach 'guarded'"):
+        motor_runtime(approach="follow")
+    runtime, _ = motor_runtime()
+    from hexa_control.approach import ApproachParams
+    with pytest.raises(ValueError, match="needs 'guarded'"):
+        runtime.core.set_approach_params(ApproachParams(approach="follow"))
+
+
+def controller(effort_limit: float = 3.0) -> tuple[MotorController, float]:
+    motors = load_motors()
+    dc = motors.dc_constants()[0]
+    volts = dc.resistance / dc.torque_constant
+    pid = PidParams(**MotorController.pid_defaults(motors, 1))
+    ctrl = MotorController(pid, LoopParams(**MotorController.loop_defaults(motors)), volts_per_torque=volts,
+                           effort_voltage_limit=effort_limit)
+    return ctrl, volts
+
+
+def test_the_joint_effort_becomes_r_tau_over_k_volts_within_its_limit_and_never_stale():
+    ctrl, volts = controller()
+    ref, plain = controller()
+    for c in (ctrl, ref):
+        c.set_reference(0.1, 0.0, 0.0, 0.0)
+    ctrl.set_effort(0.1, 0.0)
+    for k in range(5):
+        t = k * DT
+        assert ctrl.step(t, 0.1, t) - ref.step(t, 0.1, t) == pytest.approx(0.1 * volts)
+    ctrl.set_effort(50.0, 5 * DT)   # 50 N m: far beyond the 3 V the effort may add
+    t = 5 * DT
+    assert ctrl.step(t, 0.1, t) - ref.step(t, 0.1, t) == pytest.approx(3.0)
+    # older than the PID's input_timeout (0.5 s): no push from it
+    t = 5 * DT + ctrl.loop.pid.params.input_timeout + 0.1
+    ctrl.set_reference(0.1, 0.0, t, t)
+    ref.set_reference(0.1, 0.0, t, t)
+    assert ctrl.step(t, 0.1, t) == pytest.approx(ref.step(t, 0.1, t)) and ctrl.effort_voltage == 0.0
+    ctrl.set_powered(False)
+    assert ctrl.step(t + DT, 0.1, t + DT) == 0.0
+    with pytest.raises(ValueError, match="finite"):
+        ctrl.set_effort(float("nan"), t)
