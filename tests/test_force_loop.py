@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexa_control.force_loop import ForceLoop, ForceLoopParams
+from hexa_control.force_loop import LIFT_OFF, SETTLE_TIME, ForceLoop, ForceLoopParams
 from hexa_control.motor_controller import MotorController
 from hexa_control.pid import PidParams
 from hexa_control.position_loop import LoopParams
@@ -55,16 +55,16 @@ def test_the_wrench_is_rate_limited_and_decays_to_zero_at_that_rate_when_disenga
 
 
 def test_out_of_contact_the_wrench_is_zero_and_the_reference_approaches_the_surface_decelerating():
-    """A lift-off (the low-passed force below half the touch force) hands the axis back to the approach: no push in
-    free space; the reference moves toward the learnt surface, fast far above it, at engage_speed near it.
+    """A lift-off (the low-passed force below LIFT_OFF of the touch force) hands the axis back to the approach: no
+    push in free space; the reference moves toward the learnt surface, fast far above it, at engage_speed near it.
     """
     p = ForceLoopParams(force_path="motor", force_kp=0.0, force_ki=10.0)
     loop = ForceLoop(p)
     run(loop, 0.3, 0.5)   # in contact, pressing
     assert loop.contact[2] and loop.wrench[2] < 0.0
-    run(loop, 0.3, 0.1, pressed=0.15)   # below 0.2 but above half of it: still in contact (hysteresis)
+    run(loop, 0.3, 0.1, pressed=0.2 * LIFT_OFF + 0.01)   # below the touch force, above the lift-off: in contact
     assert loop.contact[2]
-    run(loop, 0.3, 0.1, pressed=0.05)
+    run(loop, 0.3, 0.1, pressed=0.2 * LIFT_OFF - 0.01)
     assert not loop.contact[2] and loop.wrench[2] == 0.0 and loop.integral[2] == 0.0
     assert loop.friction()[2] == pytest.approx(-p.approach_compensation)   # toward the surface: down
     surface = np.full(6, -0.005)
@@ -88,6 +88,33 @@ def test_in_contact_the_reference_follows_the_encoders_through_the_low_pass():
     # the engaged axis lags as a first-order of 2 Hz (exp(-2 pi 2 0.5) = 0.2 % left); the others are x_c itself
     assert loop.follow[2] == pytest.approx(1e-3 * (1.0 - np.exp(-2 * np.pi * 2.0 * 0.5)), rel=0.02)
     assert np.array_equal(loop.follow[~Z], current[~Z])
+
+
+@pytest.mark.parametrize(("pressed", "error", "factor"), [
+    ((1.0, 0.0, 1.0), 0.3, 0.5),   # a lift-off, then back in contact, still off f_d: halved (the lift-off rules)
+    ((1.0,), 0.2, 2.0),            # settled 0.2 N off f_d (> 0.05 N): doubled
+    ((1.0,), 0.02, 1.0),           # within the tolerance: kept
+    ((0.0,), 0.3, 1.0),            # no contact: nothing learnt
+])
+def test_the_integral_gain_is_learnt_from_lift_offs_and_the_settled_error(pressed, error, factor):
+    p = ForceLoopParams(force_path="motor", force_ki=10.0)
+    loop = ForceLoop(p)
+    for level in pressed:
+        run(loop, error, 4 * SETTLE_TIME, pressed=level)
+    log = loop.end_trial()
+    assert log.gain[2] == 10.0 and log.next_gain[2] == pytest.approx(10.0 * factor)
+    assert loop.gain[2] == log.next_gain[2]
+    assert log.lift_offs[2] == (1 if len(pressed) > 1 else 0)
+    assert np.isnan(log.settled_error[2]) == (pressed == (0.0,))
+    for _ in range(20):   # the range holds it
+        run(loop, 0.3, 4 * SETTLE_TIME)
+        loop.end_trial()
+    assert loop.gain[2] == p.force_ki_range[1]
+
+
+def test_a_bad_gain_range_is_refused():
+    with pytest.raises(ValueError, match="force_ki_range"):
+        ForceLoopParams(force_ki_range=(5.0, 1.0))
 
 
 def test_the_twist_jacobian_maps_arm_rates_to_the_plate_twist():

@@ -130,7 +130,7 @@ class GuardedApproach:
              hold: np.ndarray | None = None) -> np.ndarray:
         """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6).
         ``hold`` (6, NaN elsewhere): the reference of the axes another loop holds (the motor force path): it is the
-        approach's reference there, a touch included (it is learnt where it was met, at that loop's speed).
+        approach's reference there, a touch included (learnt where x_c met the surface, at that loop's speed).
         """
         if self.reference is None:
             self.reference = desired.copy()
@@ -157,7 +157,7 @@ class GuardedApproach:
         if touch.any():
             closing = -u * (ref - previous) / dt   # the speed toward the surface at the touch [m/s]
             first = touch & np.isnan(self._touch_reference)
-            self._touch_reference[first] = ref[first]
+            self._touch_reference[first] = np.where(other, current, ref)[first]   # held: where the plate met it
             self._touch_speed[first] = closing[first]
             self._held[touch] = ref[touch] + u[touch] * np.abs(closing[touch]) * p.approach_lag
             stop = touch & ~other

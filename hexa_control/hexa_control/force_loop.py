@@ -4,10 +4,11 @@ The paper's impedance (eq. 25) is position based: its compliance offset x_i move
 so the force can change only where an encoder count flips (about 0.75 mm of plate z) and the gearbox friction
 (about +-8 N at the plate) holds whatever force that left. With ``force_path`` ``motor`` the guarded force axes
 (translational, f_d != 0: hexa_control.approach) are force controlled at the motors' voltage instead, from the
-moment the reference comes within ``engage_margin`` of the surface the guarded approach learnt (or touches),
-while x_d asks for a move toward the surface:
+moment the reference comes within ``engage_margin`` of the surface the guarded approach learnt (further when it
+comes fast: its stopping distance, :meth:`ForceLoop.engage_height`), or touches, while x_d asks for a move toward
+the surface:
 
-* out of contact (before the touch, or after the low-passed force fell below half ``touch_force``: a lift-off),
+* out of contact (before the touch, or after the low-passed force fell below LIFT_OFF ``touch_force``: a lift-off),
   the reference of the axis moves from x_c toward the learnt surface, decelerating at ``engage_deceleration`` to
   ``engage_speed`` at ``creep_height`` above it, carried by the position loops (their integrals held, below) and
   the friction compensation toward the surface: a slow last approach, where the loops' integrals would charge
@@ -37,9 +38,12 @@ import numpy as np
 
 from hexa_msgs_py.spec import spec
 
-__all__ = ["FORCE_PATHS", "ForceLoopParams", "ForceLoop"]
+__all__ = ["FORCE_PATHS", "SETTLE_TIME", "ForceLoopParams", "GainLog", "ForceLoop"]
 
 FORCE_PATHS = ("impedance", "motor")
+SETTLE_TIME = 0.5   # [s] the settled force error: f_e in contact low-passed with this time constant
+LIFT_OFF = 0.25     # contact is left below this share of the touch force (the noise of a light contact held at
+                    # 0.14 N, 3 Hz low-passed: 0.033 N RMS, would cross half of 0.2 N within seconds)
 _FULL = 20.0   # tanh(20) = 1: the whole compensation
 
 
@@ -51,19 +55,19 @@ class ForceLoopParams:
                            choices=FORCE_PATHS, read_only=True)
     force_kp: float = spec(0.5, "motor path: proportional gain of the wrench on the force error [N/N]", low=0.0,
                            high=20.0)
-    force_ki: float = spec(15.0, "motor path: integral gain of the wrench on the force error [1/s]", low=0.0,
+    force_ki: float = spec(15.0, "motor path: integral gain of the wrench on the force error [1/s] (the learning's "
+                                 "start)", low=0.0,
                            high=1000.0)
     force_limit: float = spec(10.0, "motor path: |w| per axis at most [N] (the integral stops there)", low=0.0,
                               high=200.0)
     force_rate: float = spec(200.0, "motor path: |dw/dt| per axis at most [N/s]", low=0.1, high=1e5)
     friction_compensation: float = spec(0.95, "motor path: Coulomb compensation in contact, share of motors.yaml's "
                                               "gearbox friction torque", low=0.0, high=2.0)
-    approach_compensation: float = spec(1.2, "motor path: ... before the touch, toward the surface (above 1: the "
-                                             "position loops brake the plate to the reference, no stick-slip)",
-                                        low=0.0, high=2.0)
+    approach_compensation: float = spec(1.0, "motor path: ... out of contact, toward the surface", low=0.0,
+                                        high=2.0)
     friction_band: float = spec(0.2, "motor path: the compensation's tanh width in the force error [N]", low=1e-3,
                                 high=50.0)
-    engage_margin: float = spec(1.5e-3, "motor path: engage this far above the learnt surface [m] (x_c of the "
+    engage_margin: float = spec(3e-3, "motor path: engage this far above the learnt surface [m] (x_c of the "
                                          "encoders lies about 1.3 mm above the plate's true height at rest: the "
                                          "gearboxes' play and the loops' static error)", low=0.0, high=0.05)
     engage_speed: float = spec(6e-4, "motor path: engaged before the touch, the reference moves toward the surface "
@@ -71,15 +75,48 @@ class ForceLoopParams:
     engage_deceleration: float = spec(0.02, "... decelerating at this [m/s^2] to engage_speed ...", low=1e-4,
                                       high=10.0)
     creep_height: float = spec(4e-4, "... at this height above the learnt surface [m]", low=0.0, high=0.02)
+    learn_gain: bool = spec(True, "motor path: learn force_ki per surface over the trials (halved after a lift-off, "
+                                  "doubled when the force settled off f_d)")
+    learn_tolerance: float = spec(0.05, "motor path: a force settled further than this from f_d [N] doubles force_ki",
+                                  low=1e-3, high=10.0)
+    force_ki_range: tuple = spec((2.0, 240.0), "motor path: the learnt force_ki stays within [low, high] [1/s]")
     reference_cutoff_hz: float = spec(2.0, "motor path: on the engaged axes the reference follows x_c through this "
                                            "low-pass [Hz]", low=0.01, high=100.0)
 
+    def __post_init__(self) -> None:
+        rng = tuple(self.force_ki_range)
+        if len(rng) != 2 or not (0.0 < rng[0] <= rng[1] < 1e4):
+            raise ValueError(f"force_ki_range must be [low, high] with 0 < low <= high < 1e4 [1/s], got {list(rng)}")
+
+
+@dataclass(frozen=True)
+class GainLog:
+    """What a trial taught the force loop (task frame, 6): k_i it ran with and the next [1/s], the lift-offs, the
+    force error settled at the trial's end [N] (NaN: no contact).
+    """
+
+    gain: np.ndarray
+    next_gain: np.ndarray
+    lift_offs: np.ndarray
+    settled_error: np.ndarray
+
 
 class ForceLoop:
-    """The wrench of the force axes the motors add (task frame), for the axes ``engaged`` each step."""
+    """The wrench of the force axes the motors add (task frame), for the axes ``engaged`` each step; its integral
+    gain per axis, learnt over trials (:meth:`end_trial`).
+
+    The learning (OUR CHOICE; the paper's ILC learns B_d and K_d, which this path does not use): a surface whose
+    force loop lifted off (contact left after the touch, so the loop rang) halves k_i; one where the force stayed
+    further than ``learn_tolerance`` from f_d at the end (the loop too slow for the friction band: the soft
+    surfaces need a motion the integral charges slowly) doubles it. The settled error is f_e low-passed over
+    SETTLE_TIME in contact.
+    """
 
     def __init__(self, params: ForceLoopParams) -> None:
         self.params = params
+        self.gain = np.full(6, params.force_ki)
+        self._last_reference: np.ndarray | None = None
+        self.begin_trial()
         self.wrench = np.zeros(6)      # w [N, N m] in the task frame
         self.integral = np.zeros(6)    # the integral part of w [N]
         self.follow: np.ndarray | None = None   # the engaged axes' reference: x_c low-passed [m]
@@ -92,7 +129,43 @@ class ForceLoop:
     def motor(self) -> bool:
         return self.params.force_path == "motor"
 
+    def engage_height(self, reference: np.ndarray | None, direction: np.ndarray, dt: float) -> np.ndarray:
+        """How far above the learnt surface [m] (task frame, 6) an axis whose approach reference is ``reference``
+        engages: ``engage_margin``, or further where the reference moves toward the surface too fast to decelerate
+        from at ``engage_deceleration`` to ``creep_height`` (the stopping distance of its speed).
+        """
+        p = self.params
+        speed = np.zeros(6)
+        if reference is not None and self._last_reference is not None:
+            speed = np.maximum(-direction * (reference - self._last_reference) / dt, 0.0)
+        self._last_reference = None if reference is None else reference.copy()
+        return np.maximum(p.engage_margin, p.creep_height + speed ** 2 / (2.0 * p.engage_deceleration))
+
+    def set_params(self, params: ForceLoopParams) -> None:
+        """New parameters; a new force_ki is the gain of every axis from now on (what was learnt is forgotten)."""
+        if params.force_ki != self.params.force_ki:
+            self.gain = np.full(6, params.force_ki)
+        self.params = params
+
+    def begin_trial(self) -> None:
+        self._lift_offs = np.zeros(6, dtype=int)
+        self._settled = np.full(6, np.nan)
+
+    def end_trial(self) -> GainLog:
+        """Learn k_i from the trial (axes without contact keep theirs) and start the next."""
+        p = self.params
+        low, high = p.force_ki_range
+        factor = np.where(self._lift_offs > 0, 0.5, np.where(np.abs(self._settled) > p.learn_tolerance, 2.0, 1.0))
+        seen = ~np.isnan(self._settled)
+        nxt = np.where(seen & p.learn_gain, np.clip(self.gain * factor, low, high), self.gain)
+        log = GainLog(gain=self.gain.copy(), next_gain=nxt, lift_offs=self._lift_offs.copy(),
+                      settled_error=self._settled.copy())
+        self.gain = nxt
+        self.begin_trial()
+        return log
+
     def reset(self) -> None:
+        self._last_reference = None
         self.wrench[:] = 0.0
         self.integral[:] = 0.0
         self.follow = None
@@ -102,11 +175,12 @@ class ForceLoop:
         self._compensation = np.zeros(6)
 
     def step(self, engaged: np.ndarray, pressed: np.ndarray, touch_force: float, direction: np.ndarray,
-             surface: np.ndarray, force_error: np.ndarray, current: np.ndarray, dt: float) -> np.ndarray:
+             surface: np.ndarray, force_error: np.ndarray, current: np.ndarray, dt: float,
+             start: np.ndarray | None = None) -> np.ndarray:
         """The wrench w of this step (task frame, 6) on the ``engaged`` axes (6 bools) for the force error f_e and x_c
         (task frame); u = ``direction`` is the way the surface pushes the plate and ``pressed`` the low-passed force
         along u [N]. An engaged axis is in contact (:attr:`contact`) from ``pressed`` > ``touch_force`` until it falls
-        below half of it. Out of contact its reference (:attr:`follow`) moves from x_c toward the learnt
+        below LIFT_OFF of it. Out of contact its reference (:attr:`follow`) moves from x_c toward the learnt
         ``surface`` at sqrt(2 ``engage_deceleration`` (h - ``creep_height``)) at height h above it, and at
         ``engage_speed`` at the least, and w is 0 (the position loops, their integrals held, and the friction
         compensation carry the plate): the approach, and after a lift-off the way back; in contact, the force loop,
@@ -114,12 +188,17 @@ class ForceLoop:
         """
         p = self.params
         engaged = np.asarray(engaged, dtype=bool)
-        self.contact = engaged & np.where(self.contact, pressed >= touch_force / 2, pressed > touch_force)
+        was = self.contact
+        self.contact = engaged & np.where(self.contact, pressed >= touch_force * LIFT_OFF, pressed > touch_force)
         touched = self.contact
+        self._lift_offs += was & engaged & ~touched
+        beta = 1.0 - math.exp(-dt / SETTLE_TIME)
+        settled = np.where(np.isnan(self._settled), force_error, self._settled + beta * (force_error - self._settled))
+        self._settled = np.where(touched, settled, self._settled)
         started = engaged & ~self.engaged
         if self.follow is None:
             self.follow = current.copy()
-        self.follow[started] = current[started]
+        self.follow[started] = (current if start is None else start)[started]
         alpha = 1.0 - math.exp(-2.0 * math.pi * p.reference_cutoff_hz * dt)
         height = np.nan_to_num(direction * (self.follow - surface), nan=0.0)
         speed = np.sqrt(2.0 * p.engage_deceleration * np.maximum(height - p.creep_height, 0.0))
@@ -127,7 +206,7 @@ class ForceLoop:
         self.follow = np.where(touched, self.follow + alpha * (current - self.follow), np.where(engaged, ramp, current))
         self._drive = np.where(touched, force_error / p.friction_band, _FULL)   # before the touch: toward the surface
         self._compensation = np.where(touched, p.friction_compensation, p.approach_compensation)
-        self.integral = np.where(touched, np.clip(self.integral + p.force_ki * force_error * dt, -p.force_limit,
+        self.integral = np.where(touched, np.clip(self.integral + self.gain * force_error * dt, -p.force_limit,
                                                   p.force_limit), 0.0)
         target = np.where(touched, -np.clip(p.force_kp * force_error + self.integral, -p.force_limit, p.force_limit),
                           0.0)

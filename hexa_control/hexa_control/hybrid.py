@@ -28,7 +28,7 @@ from scipy.spatial.transform import Rotation
 from hexa_msgs_py.spec import spec
 
 from .approach import ApproachLog, ApproachParams, GuardedApproach
-from .force_loop import ForceLoop, ForceLoopParams
+from .force_loop import ForceLoop, ForceLoopParams, GainLog
 from .ilc import IlcParams, ImpedanceLearning, IterationLog
 from .impedance import Admittance, ImpedanceParams
 from .safety import ForceSafety, ReferenceShaper, SafetyParams
@@ -78,6 +78,7 @@ class HybridSupervisor:
         self.force_loop = ForceLoop(ForceLoopParams())
         self.admittance = Admittance(impedance)
         self.approach_log: ApproachLog | None = None
+        self.gain_log: GainLog | None = None   # the force loop's learning of the last trial (the motor path)
         self.set_approach_params(approach or ApproachParams())
         self.learning = ImpedanceLearning(ilc, impedance.damping, impedance.stiffness, impedance.selection)
         self.admittance.set_impedance(self.learning.damping, self.learning.stiffness)
@@ -145,7 +146,7 @@ class HybridSupervisor:
                                  f"got approach {self.approach.params.approach!r}")
             if self.jacobian is None:
                 raise ValueError("force_path 'motor' needs the kinematics' Jacobian; this supervisor has none")
-        self.force_loop.params = force_loop
+        self.force_loop.set_params(force_loop)
 
     def set_safety_params(self, safety: SafetyParams) -> None:
         self.safety.params = safety
@@ -192,10 +193,10 @@ class HybridSupervisor:
             if loop.motor:    # the force loop holds the axes near the surface; the position loops follow x_c
                 # near: within engage_margin of the learnt surface (the approach's state of the last step); not
                 # while x_d retreats (the held force would count as a new touch and keep the plate down)
-                near = approach.height <= loop.params.engage_margin
+                near = approach.height <= loop.engage_height(approach.reference, approach.direction, dt)
                 engaged = approach.guarded & (approach.touched | near) & approach.pressing
                 wrench = loop.step(engaged, approach.pressed, approach.params.touch_force, approach.direction,
-                                   approach.surface, self.force_error, current, dt)
+                                   approach.surface, self.force_error, current, dt, approach.reference)
                 hold = np.where(engaged, loop.follow, np.nan)
                 self.joint_effort = self._effort(wrench, self.shaper.last if self.shaper.last is not None else x_c)
             ref = approach.step(task, current, adm.to_task(f_a), dt, hold)
@@ -245,6 +246,7 @@ class HybridSupervisor:
         """
         self.learning.begin_trial()
         self.approach.begin_trial()
+        self.force_loop.begin_trial()
         self._touched = False
         free = self.safety.state == "free"
         if free:
@@ -260,6 +262,10 @@ class HybridSupervisor:
         log = self.learning.end_trial() if self.params.learning else None
         if self.params.learning and self.approach.active:
             self.approach_log = self.approach.end_trial()
+            if self.force_loop.motor:   # no touch although engaged near it: the surface is lower; learn it afresh
+                missed = self.approach.guarded & np.isnan(self.approach_log.touch_reference)
+                self.approach.surface[missed] = np.nan
+                self.gain_log = self.force_loop.end_trial()
             lifted = self.approach_log.lifted
             if lifted.any():   # the held force lifted the plate off: a stiffer impedance (zeta kept) next time
                 self.learning.stiffen(lifted, 2.0)

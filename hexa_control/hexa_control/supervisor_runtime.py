@@ -27,14 +27,14 @@ from hexa_msgs_py import names
 from hexa_msgs_py.spec import from_values, spec
 
 from .approach import ApproachLog, ApproachParams
-from .force_loop import ForceLoopParams
+from .force_loop import ForceLoopParams, GainLog
 from .hybrid import HybridSupervisor, SupervisorParams
 from .ilc import IlcParams, IterationLog
 from .impedance import ImpedanceParams, impedance_defaults
 from .safety import SafetyParams
 
 __all__ = ["OK", "WARN", "ERROR", "DEFAULT_DT", "SupervisorNodeParams", "TrialResult", "SupervisorRuntime",
-           "approach_values", "impedance_overrides", "iteration_values"]
+           "approach_values", "force_loop_values", "impedance_overrides", "iteration_values"]
 
 OK, WARN, ERROR = 0, 1, 2
 DEFAULT_DT = 0.005   # [s] dt of the first step after a (re)start: the sim graph's control period
@@ -68,6 +68,14 @@ def iteration_values(log: IterationLog) -> dict:
             "next_damping": log.next_damping[2], "next_stiffness": log.next_stiffness[2],
             "peak_force": log.peak_force[2], "final_force": log.final_force[2],
             "position_error": log.position_error[2], "contact_samples": log.contact, "notes": "; ".join(log.notes)}
+
+
+def force_loop_values(log: GainLog) -> dict:
+    """What the node reports of the motor force path's trial (z): its k_i and the next [1/s], the lift-offs, the
+    settled force error [N] (NaN: no contact).
+    """
+    return {"force_ki": log.gain[2], "next_force_ki": log.next_gain[2], "lift_offs": int(log.lift_offs[2]),
+            "settled_error": log.settled_error[2]}
 
 
 def approach_values(log: ApproachLog) -> dict:
@@ -260,5 +268,7 @@ class SupervisorRuntime:
         values = iteration_values(log)
         if self.core.approach.active and self.core.approach_log is not None:
             values |= approach_values(self.core.approach_log)
+        if self.core.force_loop.motor and self.core.gain_log is not None:
+            values |= force_loop_values(self.core.gain_log)
         message = ", ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in values.items())
         return TrialResult(True, message, values, log, start, now)

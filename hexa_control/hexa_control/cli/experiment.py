@@ -153,12 +153,17 @@ def _run_slope(args: argparse.Namespace) -> int:
     from ..experiments.contact_study import PAPER_SLOPE, SLOPE_FORCE
 
     damping, stiffness = args.damping, args.stiffness
-    if damping is None or stiffness is None:
+    if args.force_path == "motor":
+        if args.graph:
+            print("hexa experiment slope: --graph hw runs the paper's force path only", file=sys.stderr)
+            return 2
+        damping = stiffness = 1000.0   # unused by the force loop at the motors
+    elif damping is None or stiffness is None:
         print("learning B_d, K_d first: the paper's law, 40 iterations from B_d^1 = K_d^1 = 1 ...", flush=True)
         last = run_ilc(1.0, iterations=40, keep=()).logs[-1]
         damping, stiffness = float(last.next_damping[2]), float(last.next_stiffness[2])
     force = SLOPE_FORCE if args.force is None else args.force
-    runs = {"in process": run_slope(damping, stiffness, force_desired=force)}
+    runs = {"in process": run_slope(damping, stiffness, force_desired=force, force_path=args.force_path)}
     if args.graph == "hw":
         import tempfile
 
@@ -172,7 +177,8 @@ def _run_slope(args: argparse.Namespace) -> int:
             run = run_hw_trial(args.bag or Path(tmp) / "slope_bag", setup,
                                z_impedance(HexaKinematics(), damping, stiffness, force), baud=args.baud, ft=args.ft)
         runs["through the hw graph"] = slope_figures(run, setup.trial)
-    print(f"slope: B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, f_d {force} N")
+    print(f"slope: force path {args.force_path}, " + ("" if args.force_path == "motor" else
+          f"B_d {damping:.1f} N s/m, K_d {stiffness:.2f} N/m, ") + f"f_d {force} N")
     for where, s in runs.items():
         share = "n/a (no ground truth)" if math.isnan(s.contact_share) else f"{100 * s.contact_share:.0f} %"
         print(f"  {where}, sliding: max |F| {s.max_force:.3f} N (paper {PAPER_SLOPE['max_force']}), max |T| "
@@ -307,6 +313,9 @@ def register(sub) -> None:
     slope.add_argument("--baud", type=int, choices=(115200, 1_000_000), default=115200, help="with --graph hw")
     slope.add_argument("--ft", choices=FT_CHOICES, default="udp", help=FT_HELP)
     slope.add_argument("--bag", type=Path, help="with --graph: record the bag here (a new directory)")
+    slope.add_argument("--force-path", choices=FORCE_PATHS, default="impedance",
+                       help="'impedance': eq. 25 through the position loops (the paper's, default); 'motor': the force "
+                            "loop at the motors after a guarded touch")
     slope.set_defaults(func=_with_simulator(_run_slope))
     touch = kinds.add_parser("touch", help="the impedance learning on one obstacle, judged as a touch (per iteration: "
                                            "first-contact peak, final force, contact kept)")

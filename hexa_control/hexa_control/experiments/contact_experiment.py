@@ -222,10 +222,15 @@ SLOPE = Environment(kind="slope", height=-0.337, slope=0.1)
 
 
 def run_slope(damping: float, stiffness: float, force_desired: float = 0.3, setup: ContactConfig | None = None,
-              kinematics: HexaKinematics | None = None) -> SlopeRun:
+              kinematics: HexaKinematics | None = None, force_path: str = "impedance") -> SlopeRun:
     """Fig. 25: touch the slope (z force-controlled with B_d, K_d [SI] toward f_d = ``force_desired`` [N] up on the
-    plate), slide 30 mm along +x and back with x, y and the orientation position-controlled; learning off.
+    plate), slide 30 mm along +x and back with x, y and the orientation position-controlled; learning off. With
+    ``force_path`` 'motor' (and no ``setup``) z is held by the force loop at the motors after a guarded touch (B_d
+    and K_d then unused).
     """
+    if setup is None and force_path == "motor":
+        setup = ContactConfig(trial=SLOPE_TRIAL, environment=SLOPE, approach=ApproachParams(approach="guarded"),
+                              force_loop=ForceLoopParams(force_path="motor"))
     setup = slope_config(setup)
     kin = kinematics or HexaKinematics()
     imp = z_impedance(kin, damping, stiffness, force_desired)

@@ -1,0 +1,41 @@
+"""The force path below the position loops on the PyBullet plant (issue 29): the touch on a stiff surface and the
+slope of Fig. 25, measured figures against the goals. Deterministic (the lockstep loop in process, seeded noise):
+the figures in the comments are what these runs give; a change of the force path moves them.
+"""
+from __future__ import annotations
+
+import pytest
+
+from hexa_control.experiments.contact_experiment import run_slope
+from hexa_control.experiments.contact_study import PAPER_SLOPE, SLOPE_FORCE
+from hexa_control.experiments.touch_task import TouchTask, below_tool, run_touch
+
+pytestmark = pytest.mark.slow
+
+
+def test_the_force_loop_holds_a_light_touch_on_a_stiff_surface():
+    """50 000 N/m, 3 mm below the resting tool, f_d = 0.3 N, 15 iterations. Measured (2026-12-24): iteration 15
+    peak 0.52 N (true), final 0.344 N, in contact the whole last second, no loss; iterations 5-15 final 0.23-0.34 N.
+    The paper's path on the same obstacle: peak 7.65 N, final 0.652 N (docs/control.md).
+    """
+    result = run_touch(TouchTask(environment=below_tool(0.003, stiffness=50000.0)))
+    last = result.records[-1]
+    assert last.iteration == 15
+    assert abs(last.final_force - 0.3) <= 0.1 and last.peak_force <= 1.0
+    assert last.contact_share_final >= 0.95 and last.contact_losses == 0
+    for r in result.records[4:]:   # from iteration 5 on the force is held, whatever the touch did
+        assert abs(r.final_force - 0.3) <= 0.1, r
+        assert r.contact_share_final >= 0.95, r
+    # between touches the plate rests at x_d: 0.37-0.51 mm measured, the position loops' hold within a count of
+    # each motor (0.12 mm of z each) under gravity; the paper's learnt impedance left up to 15 mm
+    assert max(r.rest_error for r in result.records[1:]) <= 0.6e-3
+
+
+def test_the_slope_of_fig_25_with_the_force_loop():
+    """Fig. 25's slope, z held by the force loop after a guarded touch (f_d = 0.5 N, the slope study's). Measured
+    (2026-12-24): while sliding max |F| 1.29 N, max |T| 0.028 N m, in contact 98 % (paper: 1.785 N, 0.0512 N m).
+    """
+    s = run_slope(1000.0, 1000.0, force_desired=SLOPE_FORCE, force_path="motor")
+    assert s.max_force <= PAPER_SLOPE["max_force"]
+    assert s.max_torque <= PAPER_SLOPE["max_torque"]
+    assert s.contact_share >= 0.97
