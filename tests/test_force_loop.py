@@ -43,7 +43,8 @@ def test_the_integral_stops_at_the_limit_and_leaves_it_at_once_when_the_error_tu
 
 
 def test_the_wrench_is_rate_limited_and_decays_to_zero_at_that_rate_when_disengaged():
-    p = ForceLoopParams(force_path="motor", force_kp=5.0, force_ki=0.0, force_limit=10.0, force_rate=100.0)
+    p = ForceLoopParams(force_path="motor", force_kp=5.0, force_ki=0.0, force_limit=10.0, force_rate=100.0,
+                        force_ki_range=(0.0, 240.0))
     loop = ForceLoop(p)
     w = np.array(run(loop, 1.0, 0.2))   # a 5 N step asked at once
     assert np.abs(np.diff(np.concatenate([[0.0], w]))).max() <= 100.0 * DT + 1e-12
@@ -115,6 +116,8 @@ def test_the_integral_gain_is_learnt_from_lift_offs_and_the_settled_error(presse
 def test_a_bad_gain_range_is_refused():
     with pytest.raises(ValueError, match="force_ki_range"):
         ForceLoopParams(force_ki_range=(5.0, 1.0))
+    with pytest.raises(ValueError, match="force_ki must lie in"):
+        ForceLoopParams(force_ki=300.0)
 
 
 def test_the_twist_jacobian_maps_arm_rates_to_the_plate_twist():
@@ -188,7 +191,7 @@ def controller(effort_limit: float = 3.0) -> tuple[MotorController, float]:
 
 def test_the_joint_effort_becomes_r_tau_over_k_volts_within_its_limit_and_never_stale():
     ctrl, volts = controller()
-    ref, plain = controller()
+    ref, _ = controller()
     for c in (ctrl, ref):
         c.set_reference(0.1, 0.0, 0.0, 0.0)
     ctrl.set_effort(0.1, 0.0)
@@ -207,3 +210,65 @@ def test_the_joint_effort_becomes_r_tau_over_k_volts_within_its_limit_and_never_
     assert ctrl.step(t + DT, 0.1, t + DT) == 0.0
     with pytest.raises(ValueError, match="finite"):
         ctrl.set_effort(float("nan"), t)
+
+
+def test_out_of_contact_the_compensation_points_to_the_surface_either_way_and_the_reference_stays_behind_x_d():
+    """f_d < 0 (the surface above, pushing the plate down): the compensation is toward it, +z; the reference
+    approaches it but never passes x_d.
+    """
+    down = -UP
+    loop = ForceLoop(ForceLoopParams(force_path="motor"))
+    surface, desired = np.full(6, 0.01), np.full(6, 0.002)   # the surface 10 mm above, x_d 2 mm above
+    follow = []
+    for _ in range(400):
+        loop.step(Z, np.zeros(6), 0.2, down, surface, np.zeros(6), np.zeros(6), DT, desired=desired)
+        follow.append(loop.follow[2])
+    assert loop.friction()[2] == pytest.approx(loop.params.approach_compensation)
+    assert max(follow) == pytest.approx(0.002) and follow[0] > 0.0
+
+
+def test_a_changed_force_axis_or_a_hold_leaves_no_push_behind():
+    """In contact and pressing, then f_d of z set to 0 (no guarded axis left): the next step's joint effort is 0.
+    After a stale F/T reading, the first step back starts the force loop afresh (no integral, no jump past the rate
+    limit over the hold's long dt).
+    """
+    from hexa_control.impedance import ImpedanceParams
+
+    runtime, kin = motor_runtime()
+    home = kin.geometry.home_pose
+    t = touch(runtime, home, 0.5, 100)
+    t = touch(runtime, home, 0.1, 40, t + DT)
+    assert runtime.effort.any()
+    p = runtime.core.admittance.params
+    runtime.core.retune_impedance(ImpedanceParams(**{**vars(p), "force_desired": (0.0,) * 6}))
+    touch(runtime, home, 0.1, 1, t + DT)
+    assert not runtime.effort.any() and not runtime.core.force_loop.engaged.any()
+
+    runtime, _ = motor_runtime()
+    t = touch(runtime, home, 0.5, 100)
+    t = touch(runtime, home, 0.1, 200, t + DT)   # pressing for 1 s: the integral built up
+    assert abs(runtime.core.force_loop.integral[2]) > 1.0
+    runtime.set_current(home, t + 0.5)
+    assert runtime.stale(t + 0.5)
+    touch(runtime, home, 0.1, 1, t + 0.5)   # back: one step of 0.5 s; contact is judged afresh (0.1 N < 0.2 N)
+    loop = runtime.core.force_loop
+    assert loop.integral[2] == 0.0 and loop.wrench[2] == 0.0   # held on, it would have jumped by k_i f_e 0.5 s
+
+
+def test_the_integral_holds_while_an_effort_acts_and_no_effort_acts_while_holding():
+    ctrl, _ = controller()
+    ctrl.set_reference(0.2, 0.0, 0.0, 0.0)
+    ctrl.step(0.0, 0.1, 0.0)
+    free = ctrl.loop.pid.integral
+    ctrl.step(DT, 0.1, DT)
+    assert ctrl.loop.pid.integral > free   # 0.1 rad off: it integrates
+    ctrl.set_effort(0.1, DT)
+    held = ctrl.loop.pid.integral
+    for k in range(2, 6):
+        ctrl.step(k * DT, 0.1, k * DT)
+    assert ctrl.loop.pid.integral == held and ctrl.effort_voltage != 0.0
+    # the reference times out (0.5 s): the loop holds the measured angle, and the effort no longer acts
+    t = ctrl.loop.pid.params.input_timeout + 0.1
+    ctrl.set_effort(0.1, t)
+    ctrl.step(t, 0.1, t)
+    assert ctrl.status.startswith("reference timed out") and ctrl.effort_voltage == 0.0

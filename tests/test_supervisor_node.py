@@ -69,3 +69,26 @@ def test_a_stale_start_holds_nothing_and_a_stale_run_holds_the_last_reference():
     assert before_any == [], before_any   # (before, x_c was republished: the PIDs' first reference, the sunk pose)
     assert last is not None and np.allclose(last, HOME, atol=1e-9)
     assert len(held) >= 6 and all(np.array_equal(p, last) for p in held), held[:3]
+
+
+def test_the_motor_force_path_refuses_an_approach_it_cannot_serve():
+    """Under force_path motor the approach must stay guarded: a request for follow is refused with the reason, and
+    the parameter and the core keep guarded.
+    """
+    from rclpy.parameter import Parameter
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = HybridSupervisorNode(cli_args=["--ros-args", "-p", "clock:=wall", "-p", "force_path:=motor",
+                                          "-p", "approach:=guarded", "-p", "selection:=[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]",
+                                          "-p", "force_desired:=[0.0, 0.0, 0.3, 0.0, 0.0, 0.0]"], context=context)
+    try:
+        result = node.set_parameters([Parameter("approach", value="follow")])[0]
+        kept = node.get_parameter("approach").value, node.core.approach.params.approach
+        touch = node.set_parameters([Parameter("touch_force", value=0.25)])[0]   # the others still change
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert not result.successful and "needs 'guarded'" in result.reason
+    assert kept == ("guarded", "guarded")
+    assert touch.successful

@@ -130,7 +130,8 @@ class GuardedApproach:
              hold: np.ndarray | None = None) -> np.ndarray:
         """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6).
         ``hold`` (6, NaN elsewhere): the reference of the axes another loop holds (the motor force path): it is the
-        approach's reference there, a touch included (learnt where x_c met the surface, at that loop's speed).
+        approach's reference there, a touch included (learnt where x_c met the surface, plus the lag correction of that
+        loop's speed, as any touch).
         """
         if self.reference is None:
             self.reference = desired.copy()

@@ -56,7 +56,7 @@ class ForceLoopParams:
     force_kp: float = spec(0.5, "motor path: proportional gain of the wrench on the force error [N/N]", low=0.0,
                            high=20.0)
     force_ki: float = spec(15.0, "motor path: integral gain of the wrench on the force error [1/s] (the learning's "
-                                 "start)", low=0.0,
+                                 "start; within force_ki_range)", low=0.0,
                            high=1000.0)
     force_limit: float = spec(10.0, "motor path: |w| per axis at most [N] (the integral stops there)", low=0.0,
                               high=200.0)
@@ -85,8 +85,10 @@ class ForceLoopParams:
 
     def __post_init__(self) -> None:
         rng = tuple(self.force_ki_range)
-        if len(rng) != 2 or not (0.0 < rng[0] <= rng[1] < 1e4):
-            raise ValueError(f"force_ki_range must be [low, high] with 0 < low <= high < 1e4 [1/s], got {list(rng)}")
+        if len(rng) != 2 or not (0.0 <= rng[0] <= rng[1] < 1e4):
+            raise ValueError(f"force_ki_range must be [low, high] with 0 <= low <= high < 1e4 [1/s], got {list(rng)}")
+        if not rng[0] <= self.force_ki <= rng[1]:
+            raise ValueError(f"force_ki must lie in force_ki_range {list(rng)} [1/s], got {self.force_ki}")
 
 
 @dataclass(frozen=True)
@@ -176,7 +178,7 @@ class ForceLoop:
 
     def step(self, engaged: np.ndarray, pressed: np.ndarray, touch_force: float, direction: np.ndarray,
              surface: np.ndarray, force_error: np.ndarray, current: np.ndarray, dt: float,
-             start: np.ndarray | None = None) -> np.ndarray:
+             start: np.ndarray | None = None, desired: np.ndarray | None = None) -> np.ndarray:
         """The wrench w of this step (task frame, 6) on the ``engaged`` axes (6 bools) for the force error f_e and x_c
         (task frame); u = ``direction`` is the way the surface pushes the plate and ``pressed`` the low-passed force
         along u [N]. An engaged axis is in contact (:attr:`contact`) from ``pressed`` > ``touch_force`` until it falls
@@ -203,8 +205,11 @@ class ForceLoop:
         height = np.nan_to_num(direction * (self.follow - surface), nan=0.0)
         speed = np.sqrt(2.0 * p.engage_deceleration * np.maximum(height - p.creep_height, 0.0))
         ramp = self.follow - direction * np.maximum(speed, p.engage_speed) * dt
+        if desired is not None:   # no further toward the surface than the task asks
+            ramp = np.where(direction * (ramp - desired) < 0.0, desired, ramp)
         self.follow = np.where(touched, self.follow + alpha * (current - self.follow), np.where(engaged, ramp, current))
-        self._drive = np.where(touched, force_error / p.friction_band, _FULL)   # before the touch: toward the surface
+        # the compensation's direction: in contact the error's, out of it toward the surface
+        self._drive = np.where(touched, force_error / p.friction_band, _FULL * direction)
         self._compensation = np.where(touched, p.friction_compensation, p.approach_compensation)
         self.integral = np.where(touched, np.clip(self.integral + self.gain * force_error * dt, -p.force_limit,
                                                   p.force_limit), 0.0)

@@ -128,8 +128,7 @@ class HybridSupervisor:
         """A new approach (what it learnt is forgotten): it guards the translational force axes with f_d != 0.
         ValueError for 'follow' under the motor force path.
         """
-        loop = getattr(self, "force_loop", None)
-        if loop is not None and loop.motor and approach.approach != "guarded":
+        if self.force_loop.motor and approach.approach != "guarded":
             raise ValueError(f"approach {approach.approach!r} cannot serve force_path 'motor': it needs 'guarded'")
         f_d = np.asarray(self.admittance.params.force_desired, dtype=float)
         translational = np.arange(6) < 3
@@ -196,7 +195,7 @@ class HybridSupervisor:
                 near = approach.height <= loop.engage_height(approach.reference, approach.direction, dt)
                 engaged = approach.guarded & (approach.touched | near) & approach.pressing
                 wrench = loop.step(engaged, approach.pressed, approach.params.touch_force, approach.direction,
-                                   approach.surface, self.force_error, current, dt, approach.reference)
+                                   approach.surface, self.force_error, current, dt, approach.reference, task)
                 hold = np.where(engaged, loop.follow, np.nan)
                 self.joint_effort = self._effort(wrench, self.shaper.last if self.shaper.last is not None else x_c)
             ref = approach.step(task, current, adm.to_task(f_a), dt, hold)
@@ -204,6 +203,9 @@ class HybridSupervisor:
             offset = adm.step(f_a, dt, engaged=(~approach.guarded | approach.touched) & ~engaged)
         else:
             offset = adm.step(f_a, dt)
+        if not (approach.active and loop.motor) and (self.joint_effort.any() or loop.engaged.any()):
+            loop.reset()   # no guarded axis left (f_d or the selection changed): no push stays behind
+            self.joint_effort = np.zeros(6)
         reference = self.shaper.shape(x_d + offset, dt)
         self._learn(x_d, x_c, state, dt)
         return reference
@@ -262,7 +264,7 @@ class HybridSupervisor:
         log = self.learning.end_trial() if self.params.learning else None
         if self.params.learning and self.approach.active:
             self.approach_log = self.approach.end_trial()
-            if self.force_loop.motor:   # no touch although engaged near it: the surface is lower; learn it afresh
+            if self.force_loop.motor:   # no touch in the trial (engaged near it, or not): learn the surface afresh
                 missed = self.approach.guarded & np.isnan(self.approach_log.touch_reference)
                 self.approach.surface[missed] = np.nan
                 self.gain_log = self.force_loop.end_trial()

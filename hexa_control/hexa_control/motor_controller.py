@@ -28,7 +28,8 @@ Around :class:`~.position_loop.PositionLoop` (the PID in its mode), for a measur
 * **joint effort** (``effort_input``, the motor force path: hexa_control.force_loop): the torque tau [N m] the
   supervisor asks of this arm is added to the loop's output as R tau / K volts (motors.yaml's DC model at
   standstill), within ``effort_voltage_limit`` and the loop's voltage limit; an effort older than the PID's
-  ``input_timeout`` counts as 0 (never a stale push), and none acts while the output is 0 V (unpowered, tripped).
+  ``input_timeout`` counts as 0 (never a stale push), and none acts but while the loop tracks a fresh reference
+  (not holding, timed out, engaging, stopped; not while the output is 0 V: unpowered, tripped).
   While one acts, the PID's integral holds (OUR CHOICE: the force path owns the force axis, whose reference follows
   the encoders with a lag that an integral would turn into a spring against it);
 * **motors powered** (:meth:`MotorController.set_powered`, default powered: a graph that does not say): while the
@@ -222,12 +223,15 @@ class MotorController:
         if self.following.update(t, target, measurement) is not None:
             return self._off(now)
         effort = 0.0
-        if self.effort is not None and now - self.effort[1] <= params.input_timeout:
+        tracking = not timed_out and self.reference is not None and self._engaging is None
+        if tracking and self.effort is not None and now - self.effort[1] <= params.input_timeout:
             lim = self.effort_voltage_limit
             effort = min(max(self.volts_per_torque * self.effort[0], -lim), lim)
         # while an effort acts the integral holds: on the force axis the reference follows the encoders with a lag,
         # and an integral of that lag would build a spring against the force path
         command = self.loop.update(t, target, measurement, dt, velocity, integrate=effort == 0.0)
+        if self.loop.phase == "stopped":   # a settled loop (settle_stop, double_loop) gives 0 V: no push either
+            effort = 0.0
         vmax = params.voltage_limit
         self.command = min(max(command + effort, -vmax), vmax)
         self.effort_voltage = self.command - command

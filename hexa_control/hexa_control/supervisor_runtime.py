@@ -212,6 +212,8 @@ class SupervisorRuntime:
             wrench = np.zeros(6)   # no axis is force-controlled: no force enters
         else:
             wrench = self.wrench[0]
+        if self.holding:   # back from a hold: the force loop starts afresh (dt spans the hold: no rate limit in it)
+            self.core.force_loop.reset()
         try:
             x_r = self.core.step(self.desired, x_c, wrench, dt)
         except ValueError as err:

@@ -42,9 +42,11 @@ class ParameterBinding:
     """
 
     def __init__(self, node: Node, cls, defaults: dict[str, Any] | None = None,
-                 on_change: Callable[[Any], None] | None = None) -> None:
+                 on_change: Callable[[Any], None] | None = None,
+                 check: Callable[[Any], str | None] | None = None) -> None:
         self.cls = cls
         self._on_change = on_change
+        self._check = check   # a new value against the node's other state: the reason to refuse it, or None
         # the node's defaults, before its --ros-args: the dataclass's, or the node's own (``defaults``)
         self.defaults = {name: (defaults or {}).get(name, meta["default"]) for name, meta in specs(cls).items()}
         declared = {}
@@ -74,9 +76,11 @@ class ParameterBinding:
         if not updates:
             return None, None
         try:
-            return dataclasses.replace(self.value, **updates), None
+            new = dataclasses.replace(self.value, **updates)
         except ValueError as exc:  # the dataclass's own cross-field validation
             return None, str(exc)
+        reason = None if self._check is None else self._check(new)
+        return (None, reason) if reason else (new, None)
 
     def _on_set(self, params) -> SetParametersResult:
         _, reason = self._updated(params)
@@ -96,6 +100,7 @@ def bindings(node: Node) -> list[ParameterBinding]:
 
 
 def declare(node: Node, cls, defaults: dict[str, Any] | None = None,
-            on_change: Callable[[Any], None] | None = None) -> ParameterBinding:
+            on_change: Callable[[Any], None] | None = None,
+            check: Callable[[Any], str | None] | None = None) -> ParameterBinding:
     """Shorthand for :class:`ParameterBinding`."""
-    return ParameterBinding(node, cls, defaults, on_change)
+    return ParameterBinding(node, cls, defaults, on_change, check)

@@ -157,7 +157,7 @@ def _run_slope(args: argparse.Namespace) -> int:
         if args.graph:
             print("hexa experiment slope: --graph hw runs the paper's force path only", file=sys.stderr)
             return 2
-        damping = stiffness = 1000.0   # unused by the force loop at the motors
+        damping = stiffness = 1000.0   # eq. 25's, only where the force loop does not hold z (x_d retreating)
     elif damping is None or stiffness is None:
         print("learning B_d, K_d first: the paper's law, 40 iterations from B_d^1 = K_d^1 = 1 ...", flush=True)
         last = run_ilc(1.0, iterations=40, keep=()).logs[-1]

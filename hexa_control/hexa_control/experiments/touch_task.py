@@ -23,13 +23,22 @@ from ..approach import ApproachParams
 from ..force_loop import ForceLoopParams
 from ..ilc import IlcParams
 from .closed_loop import ClosedLoop
-from .contact_experiment import SETTLE, ContactConfig, IlcRun, TrialRun, contact_parameters, run_ilc, z_impedance
+from .contact_experiment import (
+    SETTLE,
+    ContactConfig,
+    IlcRun,
+    TouchTrial,
+    TrialRun,
+    contact_parameters,
+    run_ilc,
+    z_impedance,
+)
 
 __all__ = ["FINAL_WINDOW", "REST_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool",
            "tool_at_rest", "touch_record", "touch_config", "run_touch"]
 
 FINAL_WINDOW = 0.5   # [s] at the end of a trial: the final force is F_z's mean over it (as the learning's)
-REST_WINDOW = 0.5    # [s] at the start of a trial, at rest at home after the last touch (TouchTrial.hold)
+REST_WINDOW = TouchTrial().hold   # [s] at the start of a trial, at rest at home after the last touch
 SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged over it
 
 

@@ -52,6 +52,7 @@ from ..hybrid import SupervisorParams
 from ..ilc import IlcParams
 from ..impedance import ImpedanceParams
 from ..safety import SafetyParams
+from ..supervisor_runtime import WARN as LEVEL_WARN
 from ..supervisor_runtime import SupervisorNodeParams, SupervisorRuntime, impedance_overrides
 
 __all__ = ["HybridSupervisorNode", "main"]
@@ -72,7 +73,8 @@ class HybridSupervisorNode(Node):
         ilc = declare(self, IlcParams, on_change=lambda p: self.core.set_learning_params(p)).value
         safety = declare(self, SafetyParams, on_change=lambda p: self.core.set_safety_params(p)).value
         sup = declare(self, SupervisorParams, on_change=lambda p: self.runtime.set_supervisor_params(p)).value
-        approach = declare(self, ApproachParams, on_change=self._on_approach).value
+        approach = declare(self, ApproachParams, on_change=lambda p: self.core.set_approach_params(p),
+                           check=self._refused_approach).value
         force_loop = declare(self, ForceLoopParams, on_change=lambda p: self.core.set_force_loop_params(p)).value
         self.runtime = SupervisorRuntime.build(imp, ilc, safety, sup, self.node_params, kin, approach, force_loop)
         self.core = self.runtime.core
@@ -86,9 +88,9 @@ class HybridSupervisorNode(Node):
         self._box = plausible_pose_box(kin.geometry.workspace_box)   # no pose, desired or measured, lies outside
         self._projected = ""
         self._pub_ref = self.create_publisher(PoseStamped, names.POSE_REFERENCE, qos.STATE_QOS)
-        # the motor force path's torques ride beside x_r, one message per x_r (the PIDs' effort_input waits for it)
-        self._pub_effort = self.create_publisher(JointState, names.JOINT_EFFORT, qos.STATE_QOS) \
-            if force_loop.force_path == "motor" else None
+        # the motor force path's torques ride beside x_r, one message per x_r, on either path (0 on the paper's): a
+        # PID with effort_input waits for it in lockstep
+        self._pub_effort = self.create_publisher(JointState, names.JOINT_EFFORT, qos.STATE_QOS)
         self._pub_imp = self.create_publisher(Float64MultiArray, "~/impedance", qos.STATE_QOS)
         self._pub_fe = self.create_publisher(WrenchStamped, "~/force_error", qos.STATE_QOS)
         self._pub_iter = self.create_publisher(DiagnosticArray, "~/iteration", qos.DIAGNOSTICS_QOS)
@@ -111,11 +113,13 @@ class HybridSupervisorNode(Node):
         self.create_timer(1.0, self._publish_diagnostics)
 
     # --- parameters ---------------------------------------------------------------------------------------
-    def _on_approach(self, approach: ApproachParams) -> None:
-        try:
-            self.core.set_approach_params(approach)
-        except ValueError as err:   # follow under the motor force path: the approach is kept
-            self.get_logger().error(f"approach not changed: {err}")
+    def _refused_approach(self, approach: ApproachParams) -> str | None:
+        """Why the motor force path cannot take ``approach`` (it engages where the guarded approach nears the
+        surface), or None.
+        """
+        if self.core.force_loop.motor and approach.approach != "guarded":
+            return f"approach {approach.approach!r} cannot serve force_path 'motor': it needs 'guarded'"
+        return None
 
     def _on_impedance(self, imp: ImpedanceParams) -> None:
         old = self._impedance
@@ -216,8 +220,7 @@ class HybridSupervisorNode(Node):
         while self.runtime.ended:
             self._publish_iteration(self.runtime.ended.pop(0))
         msg = pose_to_msg(x_r, stamp)
-        effort = None if self._pub_effort is None else JointState(
-            header=msg.header, name=list(names.JOINT_NAMES), effort=self.runtime.effort.tolist())
+        effort = JointState(header=msg.header, name=list(names.JOINT_NAMES), effort=self.runtime.effort.tolist())
         self._answer.store(stamp_to_ns(stamp), msg, effort)
         self._publish(msg, effort)
         if self.runtime.force_axes:
@@ -226,10 +229,9 @@ class HybridSupervisorNode(Node):
                 self._impedance_published = now
                 self._publish_impedance()
 
-    def _publish(self, reference: PoseStamped, effort: JointState | None) -> None:
+    def _publish(self, reference: PoseStamped, effort: JointState) -> None:
         """The joint effort first: a PID waiting for both in lockstep commands on the second."""
-        if effort is not None:
-            self._pub_effort.publish(effort)
+        self._pub_effort.publish(effort)
         self._pub_ref.publish(reference)
 
     def _hold(self) -> None:
@@ -245,8 +247,8 @@ class HybridSupervisorNode(Node):
         # period would skip each tick that fires a little early, down to half the rate)
         if self.runtime.holding and held is not None:
             msg = pose_to_msg(held, self.get_clock().now().to_msg())
-            self._publish(msg, None if self._pub_effort is None else JointState(
-                header=msg.header, name=list(names.JOINT_NAMES), effort=[0.0] * names.N_MOTORS))
+            self._publish(msg, JointState(header=msg.header, name=list(names.JOINT_NAMES),
+                                          effort=[0.0] * names.N_MOTORS))
 
     def _publish_impedance(self) -> None:
         st = self.core.state
@@ -309,7 +311,12 @@ class HybridSupervisorNode(Node):
     def _publish_diagnostics(self) -> None:
         st = self.core.state
         message = self.runtime.status + (f"; {self._projected}" if self._projected else "")
-        self._pub_diag.publish(diagnostic_array(self, bytes([self.runtime.level]), message, {
+        level = self.runtime.level
+        if self.core.force_loop.motor and self.count_subscribers(names.JOINT_EFFORT) == 0:
+            # the force loop's torques would reach no motor: its axis would be held by nothing
+            message += f"; force_path motor, but no PID takes {names.JOINT_EFFORT} (their effort_input is false)"
+            level = max(level, LEVEL_WARN)
+        self._pub_diag.publish(diagnostic_array(self, bytes([level]), message, {
             "safety": st.safety, "iteration": st.iteration, "learning_trial": self.runtime.trial_started is not None,
             "damping": np.round(st.damping, 4).tolist(), "stiffness": np.round(st.stiffness, 4).tolist(),
             "zeta": np.round(np.minimum(st.zeta, 1e12), 3).tolist(),
