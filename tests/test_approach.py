@@ -156,3 +156,29 @@ def test_a_live_f_d_guards_the_axes_it_names():
     core.retune_impedance(replace(core.admittance.params, force_desired=(0.0, 0.0, 0.3, 0.0, 0.0, 0.0)))
     assert core.approach.active and core.approach.guarded.tolist() == Z.tolist()
     assert core.approach.direction[2] == 1.0
+
+
+def test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it():
+    """Under the motor force path another loop holds the axis's reference (``hold``). The plate here leads that
+    reference by 1.5 mm (it falls through the gearboxes' play ahead of it: docs/control.md, the force path's
+    knock), so x_c meets the surface while the reference is 1.5 mm above it: the learnt surface is the reference
+    then, with no lag correction, so that the next trial's creep is planned in the coordinates it runs in.
+    """
+    lead = 0.0015
+    approach = GuardedApproach(ApproachParams(approach="guarded", approach_lag=0.05), Z, UP)
+    approach.begin_trial()
+    at_touch = None
+    for z in np.linspace(0.0, -0.006, 2000):   # 0.6 mm/s: the force loop's creep
+        plate = z - lead
+        force = STIFFNESS * max(0.0, SURFACE - plate)
+        hold = np.full(6, np.nan)
+        hold[2] = z
+        approach.step(np.full(6, -0.006) * UP, plate * UP, force * UP, DT, hold=hold)
+        if at_touch is None and approach.touched[2]:
+            at_touch = z
+    log = approach.end_trial()
+    assert at_touch is not None
+    assert log.surface[2] == pytest.approx(at_touch, abs=1e-12)   # the reference at the touch, no lag added
+    # 1.5 mm above where x_c met the surface, less the 0.1 mm that 0.2 N (touch_force) compresses it and the
+    # force's low-pass (touch_cutoff_hz) at 0.6 mm/s
+    assert log.surface[2] == pytest.approx(SURFACE + lead, abs=2e-4)

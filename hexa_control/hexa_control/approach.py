@@ -106,6 +106,7 @@ class GuardedApproach:
         """A trial starts: its first touch per axis is the one learnt from."""
         self._touch_reference = np.full(6, np.nan)
         self._touch_speed = np.full(6, np.nan)
+        self._lag_speed = np.full(6, np.nan)
         self._peak = np.full(6, np.nan)
         self._lifted = np.zeros(6, dtype=bool)
 
@@ -130,8 +131,9 @@ class GuardedApproach:
              hold: np.ndarray | None = None) -> np.ndarray:
         """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6).
         ``hold`` (6, NaN elsewhere): the reference of the axes another loop holds (the motor force path): it is the
-        approach's reference there, a touch included (learnt where x_c met the surface, plus the lag correction of that
-        loop's speed, as any touch).
+        approach's reference there, a touch included (learnt where that reference was at the touch, without the lag
+        correction: the plate falls through the gearboxes' play ahead of it, and the next trial's creep is planned
+        in the same reference: OUR CHOICE, measured in docs/control.md).
         """
         if self.reference is None:
             self.reference = desired.copy()
@@ -158,8 +160,11 @@ class GuardedApproach:
         if touch.any():
             closing = -u * (ref - previous) / dt   # the speed toward the surface at the touch [m/s]
             first = touch & np.isnan(self._touch_reference)
-            self._touch_reference[first] = np.where(other, current, ref)[first]   # held: where the plate met it
+            self._touch_reference[first] = ref[first]
             self._touch_speed[first] = closing[first]
+            # the lag of the position loops behind a moving reference puts the surface above it; a held axis's
+            # reference is the other loop's, learnt as it is (hexa_control.force_loop: its creep's speed)
+            self._lag_speed[first] = np.where(other, 0.0, np.abs(closing))[first]
             self._held[touch] = ref[touch] + u[touch] * np.abs(closing[touch]) * p.approach_lag
             stop = touch & ~other
             ref[stop] = current[stop]   # stop where the plate is: the motors hold their encoder counts
@@ -176,7 +181,7 @@ class GuardedApproach:
         p, u = self.params, self.direction
         seen = self.guarded & ~np.isnan(self._touch_reference)
         v = np.abs(self._touch_speed)
-        self.surface[seen] = self._touch_reference[seen] + u[seen] * v[seen] * p.approach_lag
+        self.surface[seen] = self._touch_reference[seen] + u[seen] * self._lag_speed[seen] * p.approach_lag
         self.margin[seen] = p.approach_margin + v[seen] * p.approach_lag
         ratio = np.clip(p.touch_peak / np.fmax(self._peak, p.touch_force), 0.5, 2.0)
         self.speed[seen] = np.clip(v[seen] * ratio[seen], p.approach_min_speed, p.approach_speed)

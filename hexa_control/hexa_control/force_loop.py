@@ -67,9 +67,9 @@ class ForceLoopParams:
                                         high=2.0)
     friction_band: float = spec(0.2, "motor path: the compensation's tanh width in the force error [N]", low=1e-3,
                                 high=50.0)
-    engage_margin: float = spec(3e-3, "motor path: engage this far above the learnt surface [m] (x_c of the "
-                                         "encoders lies about 1.3 mm above the plate's true height at rest: the "
-                                         "gearboxes' play and the loops' static error)", low=0.0, high=0.05)
+    engage_margin: float = spec(3e-3, "motor path: engage this far above the learnt surface [m] (the surface is "
+                                         "learnt in the reference, which the plate leads by 1-2 mm while it comes "
+                                         "down: the gearboxes' play under gravity)", low=0.0, high=0.05)
     engage_speed: float = spec(6e-4, "motor path: engaged before the touch, the reference moves toward the surface "
                                      "at least this fast [m/s] ...", low=1e-6, high=0.05)
     engage_deceleration: float = spec(0.02, "... decelerating at this [m/s^2] to engage_speed ...", low=1e-4,
