@@ -21,7 +21,7 @@ from hexa_hw_emulators.emulator_process import EmulatorProcess, FtConnection, ft
 from hexa_hw_emulators.emulator_process import hw_graph as emulated_hw_graph
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import stamp_to_seconds
-from hexa_msgs_py.node import TEARDOWN_STALL
+from hexa_msgs_py.node import TEARDOWN_EXIT, TEARDOWN_STALL
 from hexa_msgs_py.ports import free_port
 
 __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "FtConnection", "ft_connection", "node_values", "bridge_values",
@@ -87,9 +87,9 @@ def helix_error(probe: Probe) -> tuple[float, float]:
 def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
     """SIGKILL PID ``node`` once ``topic`` (JointState, effort = voltages [V]) drives motor ``k``; asserts that motor
     ``k`` then goes to 0 V and stays there over ``settle`` s while the others are driven in half of the messages at
-    least (a stall of the host over the timeout cuts them all); returns how long after the kill motor ``k`` was
-    still driven: the stamp of the last message driving it, less the kill's time [s] (a process stall that
-    publishes nothing drives nothing, so it does not count; a command judged fresh too late does).
+    least (a stall of the host over the timeout cuts them all); returns when motor ``k`` got 0 V: the stamp of the
+    first message at 0 V after the kill, less the kill's time [s] (what docs/testing.md bounds: a stall of the
+    publisher delays it and counts, as a late 0 V would on the rig).
     """
     voltages = lambda: probe.take(topic)   # noqa: E731
     assert wait_until(lambda: voltages() and voltages()[-1][1].effort[k] != 0.0, 5.0) is not None, \
@@ -109,7 +109,7 @@ def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, 
     assert all(e[k] == 0.0 for e in since), f"motor {k + 1} stays at 0 V"
     others = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != k) for e in since])
     assert others >= 0.5, f"the other motors were driven in only {others:.0%} of the messages"
-    return (driven or [killed])[-1] - killed
+    return zero - killed
 
 
 def node_values(probe: Probe, node: str, since: float = 0.0) -> list[dict]:
@@ -135,16 +135,17 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
     from ``launcher.stop()``); name those that did not, with their exit code (negative: the signal that ended them)
     and their last output lines.
 
-    One exception, printed and not failed: a node ended by the launcher's SIGTERM after its own teardown dumped a
-    stall (hexa_msgs_py.node.TEARDOWN_STALL): it had stopped as asked and hung in rclpy's C++ teardown, a library
-    fault seen 3 times in two full runs of the graph tests (docs/testing.md).
+    One exception, printed and not failed: a node that stopped as asked, whose teardown then stalled in rclpy's C++
+    and ended itself at the limit (hexa_msgs_py.node: the dump, TEARDOWN_STALL, and TEARDOWN_EXIT), a library fault
+    seen 3 times in two full runs of the graph tests before its workaround (docs/testing.md). A teardown that is not
+    bounded (the launcher had to SIGTERM or SIGKILL the node) fails.
     """
     bad = dict(launcher.exits) | {label: code for label, code in codes.items() if code != 0}
     lines = {label: [line for line in launcher.lines if line.startswith(f"[{label}]")] for label in bad}
-    stalled = {label for label, code in codes.items() if code == -signal.SIGTERM and label not in launcher.exits
+    stalled = {label for label, code in codes.items() if code == TEARDOWN_EXIT and label not in launcher.exits
                and any(TEARDOWN_STALL in line for line in lines.get(label, []))}
     for label in stalled:
-        print(f"{label}: its rclpy teardown stalled and SIGTERM ended it:\n  " + "\n  ".join(lines[label][-40:]))
+        print(f"{label}: its rclpy teardown stalled and ended at the limit:\n  " + "\n  ".join(lines[label][-40:]))
     bad = {label: code for label, code in bad.items() if label not in stalled}
     assert not bad, "\n".join(f"{label} exited with {code}:\n  " + "\n  ".join(lines[label][-15:])
                                for label, code in bad.items())

@@ -70,15 +70,35 @@ def test_the_next_trial_slows_down_near_the_learnt_surface():
     approach = GuardedApproach(params, Z, UP)
     trial(approach, down_and_back())
     log = approach.end_trial()
-    # the surface is where the reference met it, corrected by the lag at the touch's speed
-    assert SURFACE - 1e-3 < log.surface[2] < SURFACE + 1e-3
+    # the surface is where the reference met it, corrected by the lag at the touch's speed: measured -3.208 mm
+    # (the reference 4 ticks ahead of the plate at 4.0 mm/s, the touch at 0.2 N low-passed, the lag at 0.03 s)
+    assert log.surface[2] == pytest.approx(-3.208e-3, abs=2e-5)
+    assert log.touch_speed[2] == pytest.approx(4.010e-3, rel=1e-3)
     assert log.margin[2] == pytest.approx(params.approach_margin + abs(log.touch_speed[2]) * params.approach_lag)
-    assert params.approach_min_speed <= log.speed[2] <= params.approach_speed
+    # the touch's low-passed peak, 0.617 N, against touch_peak 0.6: the speed for the next trial is the touch's
+    # scaled by their ratio (4.0 x 0.97 mm/s), at its 1 mm/s ceiling
+    assert log.touch_peak[2] == pytest.approx(0.6165, rel=1e-3)
+    assert log.speed[2] == params.approach_speed
     refs, forces = trial(approach, down_and_back())
     near = refs[:-1] < log.surface[2] + log.margin[2]        # the steps that start near the surface
     assert near.any()
     assert (-np.diff(refs)[near]).max() <= log.speed[2] * DT * (1 + 1e-9)   # go at the learnt speed
-    assert forces.max() > 0.0                               # and it still touches
+    # and it still touches, lighter: at 1 mm/s the low-passed peak is 0.325 N (measured), below touch_peak, so the
+    # speed learnt next stays at the ceiling
+    second = approach.end_trial()
+    assert second.touch_peak[2] == pytest.approx(0.3254, rel=1e-3) and forces.max() == pytest.approx(0.3254, rel=1e-3)
+    assert second.surface[2] == pytest.approx(-3.138e-3, abs=2e-5)
+
+
+def test_the_learnt_speed_aims_the_next_touch_at_touch_peak():
+    """Below its ceiling the next trial's speed is the touch's scaled by touch_peak over the touch's low-passed peak
+    (a peak linear in the speed): measured 4.010 mm/s x 0.6 / 0.6165 N = 3.902 mm/s.
+    """
+    params = ApproachParams(approach="guarded", approach_speed=0.01)
+    approach = GuardedApproach(params, Z, UP)
+    trial(approach, down_and_back())
+    log = approach.end_trial()
+    assert log.speed[2] == pytest.approx(3.902e-3, rel=1e-3)
 
 
 def test_a_noisy_force_below_the_threshold_is_no_touch():
@@ -134,8 +154,10 @@ def test_the_supervisor_reports_what_the_guarded_approach_learnt():
         runtime.set_wrench(np.array([0.0, 0.0, STIFFNESS * max(0.0, home[2] + SURFACE - x_c[2]), 0, 0, 0]), t)
         assert runtime.step(t, t) is not None
     result = runtime.stop_trial(3.0)
-    assert result.values["surface"] == pytest.approx(home[2] + SURFACE, abs=1e-3)
-    assert 0.0 < result.values["approach_speed"] and not result.values["lifted"]
+    # measured: the surface 3.140 mm below home (the spring's 3 mm, the 0.2 N touch and the lag correction), the
+    # next trial's speed at the 2 mm/s ceiling (the touch at x_d's 2 mm/s peaked below touch_peak)
+    assert result.values["surface"] == pytest.approx(home[2] - 3.140e-3, abs=2e-5)
+    assert result.values["approach_speed"] == pytest.approx(0.002) and not result.values["lifted"]
 
 
 def test_a_touch_held_into_the_next_trial_is_released_by_its_retreat():

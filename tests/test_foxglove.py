@@ -26,11 +26,12 @@ from hexa_msgs_py import names
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
 
 MESSAGE_DATA, FETCH_ASSET_RESPONSE = 0x01, 0x04   # server binary opcodes of the protocol
+RATE_HZ, WINDOW_S = 100.0, 3.0   # the node's forwarding rate; how long the client receives
 
 
 def test_foxglove_sees_the_graph(tmp_path):
     port = free_port()
-    graph = sim_graph(tmp_path, foxglove=True, hexa_foxglove={"port": port, "rate_hz": 100.0},
+    graph = sim_graph(tmp_path, foxglove=True, hexa_foxglove={"port": port, "rate_hz": RATE_HZ},
                       hexa_trajectory={"start_delay": 1.0})
     probe = Probe({names.JOINT_STATES: JointState})
     launcher = start(graph)
@@ -62,7 +63,7 @@ def test_foxglove_sees_the_graph(tmp_path):
                                               "requestId": 7}))
                 await ws.send_str(json.dumps({"op": "fetchAsset", "uri": "file:///etc/passwd", "requestId": 8}))
                 assets = {}
-                t_end = time.monotonic() + 3.0
+                t_end = time.monotonic() + WINDOW_S
                 while time.monotonic() < t_end:
                     msg = await asyncio.wait_for(ws.receive(), 10.0)
                     if msg.type != aiohttp.WSMsgType.BINARY:
@@ -123,7 +124,10 @@ def test_foxglove_sees_the_graph(tmp_path):
     typestore = get_typestore(Stores.ROS2_JAZZY)
     kin = HexaKinematics()
     tfs = [typestore.deserialize_cdr(b, "tf2_msgs/msg/TFMessage") for b in out["messages"][2]]
-    assert len(tfs) >= 40, len(tfs)          # 100 Hz over 3 s, of which at least 20 Hz
+    # the node forwards /tf at rate_hz: over the window at least 80 % of rate_hz (measured: 300 of 300; the margin
+    # for a loaded host's late timer ticks)
+    print(f"forwarded over {WINDOW_S} s at rate_hz {RATE_HZ}: /tf {len(tfs)}, /joint_states {len(decoded)}")
+    assert len(tfs) >= 0.8 * RATE_HZ * WINDOW_S, (len(tfs), RATE_HZ, WINDOW_S)
     worst_closure = worst_fk = 0.0
     for tf in tfs[-5:]:
         frames = {t.child_frame_id: t for t in tf.transforms}

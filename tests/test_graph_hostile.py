@@ -34,6 +34,9 @@ pytestmark = [pytest.mark.slow, pytest.mark.graph]
 SUBSCRIBED = {names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState, names.POSE_REFERENCE: PoseStamped,
               names.POSE_DESIRED: PoseStamped, names.PLATE_POSE: PoseStamped, names.FT_WRENCH: WrenchStamped}
 BUILT_IN = {"use_sim_time", "start_type_description_service"}   # rclpy's own parameters
+# the nodes' input names in their dropped_by_input counts, and the fuzzed topic each comes on
+INPUT_TOPICS = {"joint state": names.JOINT_STATES, "joint reference": names.JOINT_REFERENCE, "pose": names.PLATE_POSE,
+                "F/T reading": names.FT_WRENCH, "pose reference": names.POSE_REFERENCE}
 
 
 def hostile_stamp(rng) -> Time:
@@ -224,10 +227,19 @@ def assert_nothing_taken(out: dict) -> None:
     for node, what in inputs.items():
         by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
         assert all(int(by_input.get(w, 0)) > 0 for w in what), (node, by_input)
-    # reported, not judged: the drops against what was sent. Reliable keep-last-10 readers lose messages when their
-    # process stalls for 50 ms, and the supervisor dropped more than it was sent in some runs (genuine x_c of a
-    # plate tilted out of the workspace box), so the figures do not add up exactly
+    # the drops against what was sent, on each fuzzed input: no more than were sent (every fuzzed message is
+    # invalid, each dropped once), and at least half (reliable keep-last-10 readers lose messages when their process
+    # stalls for 50 ms). Measured idle, sim and hw graphs: every one sent dropped, but one of the kinematics' pose
+    # references (69 of 70, 66 of 67). (The supervisor's "pose" is x_c and x_d: it drops the fuzzing of both topics;
+    # an earlier note here took its twice as many for genuine x_c out of the workspace)
     print("sent", out["sent"], "dropped", {n: counts[n]["dropped_by_input"] for n in inputs})
+    for node, what in inputs.items():
+        by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
+        for w in what:
+            topics = (names.PLATE_POSE, names.POSE_DESIRED) if (node, w) == ("/hexa_supervisor", "pose") else \
+                (INPUT_TOPICS[w],)
+            sent, dropped = sum(out["sent"][t] for t in topics), int(by_input.get(w, 0))
+            assert 0.5 * sent <= dropped <= sent, (node, w, sent, dropped)
     # what the controllers were told did not change: the genuine x_r and theta_r (the valid messages on those
     # topics; the fuzzer's are invalid by construction) stayed where they were before the fuzzing
     for topic, values in out["told"].items():
@@ -254,6 +266,7 @@ def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
           f"{np.round(band * 1e3, 3)}; the plant's command-timeout ticks (without, under): {out['timeouts']}; settled "
           f"within 0.1 mm before: {out['settled']}")
     assert np.all(out["drift"] <= band), (out["drift"], band, out["timeouts"])
+    assert out["settled"], "the plate's true pose never held within 0.1 mm over a second before the fuzzing"
 
 
 def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
@@ -263,18 +276,19 @@ def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
     emulator = EmulatorProcess(tmp_path / "tty")
     try:
         graph = hw_graph(tmp_path / "hw", emulator.link, hexa_trajectory={"start_delay": 60.0})
-        # the encoders' FK steps by counts: settled when it moves within one count of every arm. The drift is
-        # reported, not judged (below), so an unsettled hold does not fail the test: on a loaded CI host the hold's
-        # limit cycle stayed wider than a count for 30 s
+        # the encoders' FK steps by counts: settled when it moves within one count of every arm
         out = fuzz(graph, names.PLATE_POSE, settled_within=float(hold_band()[:3].max()))
     finally:
         emulator.stop()
     assert_nothing_taken(out)
-    # reported, not judged: the hold on the motor models limit-cycles by a few encoder counts, which the FK of the
-    # encoders sees as mm and tens of mrad with or without hostile messages (docs/graph.md "Hostile input")
+    # the hold on the motor models limit-cycles by a few encoder counts, which the FK of the encoders sees as mm and
+    # tens of mrad with or without hostile messages (docs/graph.md "Hostile input"): judged against its own wander
+    # in the quiet window just before, with a dead band of one count on every arm (the hold band)
+    band = hold_band()
     print(f"encoders' plate drift under {sum(out['sent'].values())} hostile messages: "
           f"{np.round(out['drift'] * 1e3, 3)}; without, just before: {np.round(out['quiet_drift'] * 1e3, 3)} "
-          f"(mm, mrad); settled within a count before: {out['settled']}")
+          f"(mm, mrad); the hold's band {np.round(band * 1e3, 3)}; settled within a count before: {out['settled']}")
+    assert np.all(out["drift"] <= out["quiet_drift"] + band), (out["drift"], out["quiet_drift"], band)
 
 
 def timeout_ticks(diagnostics, marks) -> list[list[int]]:

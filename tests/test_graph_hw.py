@@ -208,10 +208,10 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within input_timeout
         timeout = 0.1   # BridgeParams.input_timeout, hw_params.yaml
-        driven_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
-        # its last command came before the kill; driven no longer than the timeout, plus the 10 ms keepalive and
+        zero_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
+        # its last command came before the kill; 0 V within the timeout of it, plus the 10 ms keepalive and
         # scheduling
-        assert driven_ms <= 1e3 * timeout + 20.0, f"motor 3 driven {driven_ms:.0f} ms after the kill"
+        assert zero_ms <= 1e3 * timeout + 20.0, f"motor 3 got 0 V {zero_ms:.0f} ms after the kill"
         # kill the bridge: the board's watchdog
         bridge_pid = launcher.processes["hexa_bridge"].pid
         n_trips = len([line for _, line in emulator.lines if line.startswith("watchdog")])
@@ -223,8 +223,8 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
     trip = [line for _, line in emulator.lines if line.startswith("watchdog")][-1]
     delay_ms = float(trip.split(", ")[1].split(" ms")[0])
     assert delay_ms <= 50.0 + 5.0, trip   # the 50 ms watchdog plus the emulator's loop
-    print(f"frozen board reported after {gaps_ms} ms; a killed PID's motor driven {driven_ms:.0f} ms after the "
-          f"kill; killed bridge: {trip}")
+    print(f"frozen board reported after {gaps_ms} ms; a killed PID's motor at 0 V {zero_ms:.0f} ms after "
+          f"the kill; killed bridge: {trip}")
 
 
 def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emulators):
@@ -296,10 +296,12 @@ def test_the_ft_sensor_through_the_board(tmp_path, emulators):
     steps = [round(float(v) * 10, 3) for v in off if v < -0.05]
     print(f"the clock offset's steps down [ms]: {steps}")
     assert np.all(off < 0.05) and len(steps) <= 3, (off.max(), steps)
-    # every frame the board sent reached the bridge whole. (How many of them reach a subscriber over DDS depends on
-    # the host's load, not on this code: idle runs received 300-307 of 300 latches in 3 s, one clean-clone run 264,
-    # a loaded CI host 69-97 a second. The test judged 100 Hz at the probe before; the rate is a benchmark's.)
+    # every frame the board sent reached the bridge whole
     assert int(values[-1]["sequence_gaps"]) == 0 and int(values[-1]["crc_errors"]) == 0, values[-1]
+    # and reached this subscriber: the readings against the board's own latches over their span (its 10 ms grid,
+    # by the stamps), not against the wall clock, which a loaded host stretches (a loaded CI host delivered 69-97 a
+    # second). Measured idle: 300 readings over 300-307 latches; at least 90 % of the latches
+    assert len(got) >= 0.9 * latches, (len(got), latches)
     assert abs(untared + 0.05 * 9.81) < 0.1, untared   # the tool (50 g) hangs from the sensor
     assert answer.success and "forwarded to /hexa_bridge/zero_ft_sensor" in answer.message, answer.message
     # at rest: the mean of 100 readings of 0.15 N noise (0.015 N sigma) less the tare's zero, itself a mean over

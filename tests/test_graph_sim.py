@@ -147,13 +147,13 @@ def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     try:
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40)
         time.sleep(2.0)
-        driven = kill_and_wait_for_zero_volts(launcher, observer, names.APPLIED_VOLTAGE, "motor_3_pid", 2, settle=0.5)
+        zero = kill_and_wait_for_zero_volts(launcher, observer, names.APPLIED_VOLTAGE, "motor_3_pid", 2, settle=0.5)
         # clock:=wall (the plant's command timeout is a wall-clock feature). The last command was sent before the
-        # kill; the motor is driven no longer than the timeout of its arrival, on the 200 Hz state ticks. Measured
-        # with both cores loaded (two busy loops and the in-process demo beside the graph), five runs: 0 V from
-        # 90-102 ms after the kill. One make test run saw 0 V only 639 ms after (a plant stall, or a command
-        # processed late and taken as fresh: the messages between now say which)
-        assert driven <= timeout + 0.02, f"motor 3 driven {driven * 1e3:.0f} ms after the kill"
+        # kill; the motor gets 0 V at the first 200 Hz state tick after the timeout of its arrival. Measured with
+        # both cores loaded (two busy loops and the in-process demo beside the graph), five runs: 0 V from 90-102 ms
+        # after the kill. One make test run saw 0 V only 639 ms after (a plant stall, or a command processed late
+        # and taken as fresh: the messages between, printed, say which)
+        assert zero <= timeout + 0.02, f"motor 3 got 0 V {zero * 1e3:.0f} ms after the kill"
         time.sleep(1.2)
         msgs = [s.message for _, d in observer.take(names.DIAGNOSTICS) for s in d.status
                 if s.name.endswith("hexa_plant")]

@@ -17,7 +17,7 @@ import pytest
 CORE = ("hexa_control.pid", "hexa_control.position_loop", "hexa_control.motor_controller", "hexa_control.sysid",
         "hexa_control.tuning", "hexa_control.hybrid", "hexa_control.impedance", "hexa_control.ilc",
         "hexa_control.safety", "hexa_control.supervisor_runtime", "hexa_control.trajectory",
-        "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_sim.lockstep", "hexa_hw_bridge.supervision",
+        "hexa_kinematics.kinematics_step", "hexa_msgs_py.lockstep", "hexa_hw_bridge.supervision",
         "hexa_control.following_error", "hexa_ft_driver.netft", "hexa_ft_driver.optoforce", "hexa_ft_driver.status",
         "hexa_ft_driver.driver", "hexa_ft_driver.transport")
 NODES = ("hexa_control.nodes.motor_pid_node", "hexa_control.nodes.hybrid_supervisor_node",
@@ -25,14 +25,17 @@ NODES = ("hexa_control.nodes.motor_pid_node", "hexa_control.nodes.hybrid_supervi
          "hexa_ft_driver.ft_driver_node",
          "hexa_panel.panel_node", "hexa_panel.foxglove_node")
 SIMULATOR = ("hexa_sim.plant", "hexa_sim.plant_experiments", "hexa_sim.plant_node")
-FORBIDDEN = {"core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy", "hexa_cli", "hexa_hw_emulators"),
+SIM_CORE = ("hexa_sim.lockstep",)   # the plant's lockstep protocol: the simulator's, without ROS or PyBullet
+FORBIDDEN = {"core": ("hexa_sim", "pybullet", "matplotlib", "rclpy", "hexa_cli", "hexa_hw_emulators"),
+             "sim_core": ("hexa_sim.plant", "pybullet", "matplotlib", "rclpy", "hexa_cli", "hexa_control"),
              "node": ("hexa_sim", "pybullet", "matplotlib", "hexa_cli", "hexa_hw_emulators"),
              "sim": ("hexa_control",)}
 ROBOT_PC = ("hexa_hw_bridge", "hexa_ft_driver")   # the packages that drive the real rig
 NOT_ON_A_ROBOT_PC = {"hexa_sim", "hexa_hw_emulators", "python3-pybullet"}
 
 
-CASES = [(m, "core") for m in CORE] + [(m, "node") for m in NODES] + [(m, "sim") for m in SIMULATOR]
+CASES = ([(m, "core") for m in CORE] + [(m, "sim_core") for m in SIM_CORE] + [(m, "node") for m in NODES]
+         + [(m, "sim") for m in SIMULATOR])
 
 
 @pytest.fixture(scope="module")

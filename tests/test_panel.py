@@ -37,6 +37,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.graph]
 TARED_READINGS = 400   # /ft_sensor/wrench after the tare, for its mean (200 Hz: 2 s)
 # what the page must carry for automated checks (the table; param-motor_1_pid-kp is built from the
 # parameter list the node sends, checked in the browser test)
+ITERATION = "/hexa_supervisor/iteration"   # the learning's iterations (DiagnosticArray, one status each)
 TEST_IDS = ("joint-angles", "plate-pose", "ft-wrench", "state", "btn-zero-ft", "btn-start-learning",
             "btn-stop-learning", "btn-estop", "param-apply", "message", "btn-run-helix", "btn-run-touch")
 
@@ -141,16 +142,22 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     port = free_port()
     graph = sim_graph(tmp_path, backend="pybullet", clock="wall", panel=True, hexa_panel={"port": port},
                       hexa_trajectory={"autostart": False, "segment_time": 2.0})
-    probe = Probe({names.FT_WRENCH: WrenchStamped, names.POSE_DESIRED: PoseStamped})
+    probe = Probe({names.FT_WRENCH: WrenchStamped, names.POSE_DESIRED: PoseStamped, ITERATION: DiagnosticArray})
     launcher = start(graph)
     out = {}
     try:
         with open_panel(port) as page:
             out["ids"] = [tid for tid in TEST_IDS if page.get_by_test_id(tid).count() != 1]
             page.get_by_test_id("param-motor_1_pid-kp").wait_for(timeout=30000)
-            for _ in range(10):   # the tare at rest: the arms still for 1 s (the PIDs lift the plate home first)
-                if np.ptp(sample(page, "joint-angles", 1.0), axis=0).max() == 0.0:
+            # the tare at rest: each arm within one encoder count for 1 s (the PIDs lift the plate home first; the
+            # hold then limit-cycles by a count on some arm: measured, ten 1 s spans of 0.0064 rad in a row)
+            spans, count = [], load_motors().encoder_resolution
+            for _ in range(10):
+                spans.append(float(np.ptp(sample(page, "joint-angles", 1.0), axis=0).max()))
+                if spans[-1] <= count + 1e-4:   # the page shows 4 decimals
                     break
+            else:
+                pytest.fail(f"the arms did not rest for 1 s within 10 s of samples (spans [rad]: {spans})")
             out["before_tare"] = sample(page, "ft-wrench", 1.0)
             out["tare"] = reply_after(page, page.get_by_test_id("btn-zero-ft").click)
             time.sleep(0.5)
@@ -173,7 +180,10 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
             time.sleep(1.0)
             out["stop"] = reply_after(page, page.get_by_test_id("btn-stop-learning").click)
             page.wait_for_function("document.querySelectorAll('#iterations tbody tr').length > 0", timeout=10000)
-            out["rows"] = page.locator("#iterations tbody tr").count()
+            out["rows"] = [[c.inner_text() for c in row.locator("td").all()]
+                           for row in page.locator("#iterations tbody tr").all()]
+            out["iterations"] = [{v.key: v.value for v in st.values} for _, m in probe.take(ITERATION)
+                                 for st in m.status]
             out["estop_sim"] = reply_after(page, page.get_by_test_id("btn-estop").click)
             out["state"] = page.get_by_test_id("state").inner_text()
             out["z_before_touch"] = numbers(page, "plate-pose")[2]
@@ -187,7 +197,6 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
             assert wait_until(lambda: x_d()[-1] <= bottom, 20.0) is not None, (x_d()[-1], bottom)
             time.sleep(0.5)
             out["moving_pose"] = sample(page, "plate-pose", 1.0)
-            out["moving_wrench"] = sample(page, "ft-wrench", 2.0)
     finally:
         codes = launcher.stop()
         probe.close()
@@ -201,18 +210,25 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
           f"{out['after_tare'][:, :3].mean(axis=0).round(4)} N; kp {out['kp']} read back {out['kp_read']}; refused: "
           f"{out['refused']!r}; touch depth {depth * 1e3:.2f} mm; {out['rows']} iteration row(s)")
     assert not out["ids"], f"test ids missing or repeated: {out['ids']}"
-    # SET ZERO POINT: the tool's weight before, ~0 after (mean over 1 s, each force axis within 0.05 N)
-    assert "tare" in out["tare"] or "zero" in out["tare"].lower(), out["tare"]
+    # SET ZERO POINT: the tool's weight before, ~0 after (mean over 1 s, each force axis within 0.05 N); the reply
+    # is the plant's, forwarded by the supervisor, with the offset it removed: the reading before it, within the
+    # noise of the page's 1 s (20 updates of 0.15 N 1-sigma on z: 0.034 N) and of the tare's own 0.5 s (0.015 N)
+    noise = np.array(load_ft_sensor().force_noise)
     weight = load_geometry().inertia.tool.mass * 9.81     # what the sensor carries below it [N]
-    assert np.abs(out["before_tare"][:, :3].mean(axis=0)).max() > 0.5 * weight, (out["before_tare"].mean(axis=0),
-                                                                                  weight)
+    assert out["tare"].startswith("forwarded to /hexa_plant/") and "F/T zeroed; removed offset" in out["tare"], \
+        out["tare"]
+    removed = np.array(json.loads(out["tare"].split("removed offset [N, N m] ", 1)[1].split("]", 1)[0] + "]"))
+    before = out["before_tare"][:, :3].mean(axis=0)
+    assert abs(before[2] + weight) <= 0.1 * weight, (before, weight)   # the tool hangs below the sensor: -z
+    page_updates = len(np.unique(out["before_tare"][:, :3], axis=0))
+    assert np.all(np.abs(removed[:3] - before) <= 4 * noise * np.sqrt(1 / page_updates + 1 / 100) + 5e-4), (
+        removed, before, page_updates)
     # The bound is judged on the wrench as it crosses DDS (200 Hz: 400 readings in 2 s on an idle host; a loaded CI
     # host delivered 190 in those 2 s, so the test waits for the 400), the page's values against it. A mean over
     # the page's 20 updates a second carries the sensor's noise (ft_sensor.yaml: 0.15 N 1-sigma on z, so 0.034 N
     # for 20 updates, 0.024 N for 40): judged on 1 s of the page, the 0.05 N bound failed about one run in six
     # (seen: 0.066 N on z), from noise, not from the tare. The tare's own error on z is 0.015 N (1-sigma: the mean
     # of 100 readings over its 0.5 s window), the mean of 400 readings 0.0075 N: 0.05 N is 3 sigma.
-    noise = np.array(load_ft_sensor().force_noise)
     dds = out["after_tare_dds"].mean(axis=0)
     assert len(out["after_tare_dds"]) == TARED_READINGS and np.abs(dds).max() <= 0.05, (len(out["after_tare_dds"]),
                                                                                         dds)
@@ -223,18 +239,23 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     assert out["kp_read"] == out["kp"], (out["set"], out["kp_read"])
     assert "refused" in out["refused"] and "out of range" in out["refused"], out["refused"]   # rclpy's, by the spec
     assert out["kp_after_refusal"] == out["kp"]
-    # start/stop learning: an iteration row
-    assert "started" in out["start"] and out["rows"] >= 1, (out["start"], out["stop"], out["rows"])
+    # start/stop learning: the iteration the supervisor published, as the page's row shows it (to 3 decimals)
+    assert "started" in out["start"], (out["start"], out["stop"])
+    assert len(out["rows"]) == len(out["iterations"]) == 1, (out["rows"], out["iterations"])
+    row, published = out["rows"][0], out["iterations"][0]
+    assert row[0] == "1" and float(published["iteration"]) == 1.0, (row, published)
+    for cell, key in zip(row[1:], ("damping", "stiffness", "peak_force", "final_force"), strict=True):
+        assert cell == f"{float(published[key]):.3f}", (key, cell, published[key])
     # the sim graph has no e-stop: said, not pretended
     assert "not available" in out["estop_sim"], out["estop_sim"]
     assert "/motor_1_pid" in out["state"] and "/hexa_supervisor" in out["state"]
     # "run the touch" plays it: the angles change over its first 2 s, the plate goes 14 mm down (touch_depth, in
-    # free space: within 2 mm, the hold's band), the wrench changes; "run the helix" meanwhile is refused
+    # free space: within 2 mm, the hold's band); "run the helix" meanwhile is refused. (In free space at a
+    # constant orientation the wrench moves only by its noise: nothing to judge there)
     assert out["touch"].startswith("touch started"), out["touch"]
     assert "refused" in out["helix_during_touch"] and "moves" in out["helix_during_touch"], out["helix_during_touch"]
     assert np.ptp(out["moving"], axis=0).max() > 0.01, np.ptp(out["moving"], axis=0)
     assert abs(depth - out["touch_depth"]) <= 0.002, (depth, out["touch_depth"])
-    assert np.ptp(out["moving_wrench"], axis=0).max() > 0.0
 
 
 def test_estop_on_the_hw_graph_stops_the_motors(tmp_path):

@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+from measured import assert_measured
 
 from hexa_cli.main import main as hexa_main
 from hexa_control.experiments.contact_experiment import TrialRun
@@ -62,9 +63,12 @@ def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
     assert set(records[0]) >= {"iteration", "damping", "stiffness", "peak_force", "final_force",
                                 "contact_share_final", "contact_losses", "peak_force_ft"}
     # the first trial knows no surface: it meets the stiff obstacle at x_d's speed and knocks well above f_d; the
-    # second stops at its touch and stays on the surface through the last second
-    assert records[0]["peak_force"] > 1.0
-    assert records[1]["contact_share_final"] >= 0.95
+    # second creeps to the surface it learnt and stays on it through the last second. Measured (2026-12-24, the
+    # force path): peaks 2.767 and 0.669 N, finals 0.285 and 0.288 N, in contact 100 % of both last seconds
+    assert_measured("peaks [N]", [r["peak_force"] for r in records], [2.767, 0.669])
+    assert_measured("finals [N]", [r["final_force"] for r in records], [0.285, 0.288])
+    assert [r["contact_share_final"] for r in records] == [1.0, 1.0]
+    assert [r["contact_losses"] for r in records] == [0, 0]
     # the same task from Python gives the same records
     python = run_touch(TouchTask(environment=Environment(kind="flat", height=-0.339, stiffness=20000.0), iterations=2))
     assert python.as_dicts() == records
