@@ -43,18 +43,22 @@ $(STAMP): requirements.txt $(foreach p,$(PKGS),$(p)/setup.py $(p)/package.xml) $
 $(WEB)/node_modules/.package-lock.json: $(WEB)/package-lock.json
 	npm ci --prefix $(WEB) --no-audit --no-fund
 
-# The graph tests measure timing; they run in a pytest process of their own, one test at a time, because the CLI
-# tests leave background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one
-# process), and first: the CI VM is burstable, and after a stretch at full speed its hypervisor takes most of the
-# CPU (docs/testing.md). The others run on both cores (pytest-xdist; each worker on a ROS domain of its own:
-# tests/conftest.py), a module to a worker (--dist loadscope: a module's fixtures are built once; the 40-trial ILC
-# fixture's tests could land on both workers). Both passes run, and the target fails if either did.
+# The graph tests and the other wall-clock tests (marker wallclock: every graph test not on lockstep time, and the
+# QEMU boot; pytest.ini) run in a pytest process of their own, one test at a time, because the CLI tests leave
+# background work in theirs (measured: helix RMS 0.5 mm alone, 2 mm after the bag tests in one process), and first:
+# the CI VM is burstable, and after a stretch at full speed its hypervisor takes most of the CPU (docs/testing.md).
+# The lockstep graph tests need no host speed, but beside the parallel pass they ran 2-3x slower and that pass took
+# 647 s instead of 182 (measured, docs/testing.md): they stay here. The others run on both cores (pytest-xdist;
+# each worker on a ROS domain of its own: tests/conftest.py), a module to a worker (--dist loadscope: a module's
+# fixtures are built once; the 40-trial ILC fixture's tests could land on both workers). Both passes run, and the
+# target fails if either did.
 # At the end, both passes' host speed, the graph tests' CPU and every failure's reason, one line each (a CI log's
 # tail is often all that is read).
 test: setup
 	rm -f .ros_log/summary.txt; mkdir -p .ros_log
-	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m graph --durations=15; graph=$$?; \
-	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m "not graph" -n 2 --dist loadscope --durations=10; \
+	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m "graph or wallclock" --durations=15; graph=$$?; \
+	HEXA_TEST_SUMMARY=.ros_log/summary.txt $(PY) -m pytest -m "not graph and not wallclock" -n 2 --dist loadscope \
+	  --durations=10; \
 	rest=$$?; cat .ros_log/summary.txt; test $$graph -eq 0 -a $$rest -eq 0
 
 test-fast: setup
@@ -84,6 +88,7 @@ firmware: setup
 # docs/interfaces.md from the nodes' own declarations (tests/test_interface_reference.py checks it)
 docs: setup
 	$(PY) -m hexa_cli.reference docs/interfaces.md
+	$(PY) tests/claims.py docs/testing.md
 
 train-fk: setup
 	$(PY) -m hexa_kinematics.train_fk

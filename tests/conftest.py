@@ -28,6 +28,21 @@ settings.load_profile("hexa")
 _SPEED = pytest.StashKey[float]()
 
 
+# [ms] the host speed (host_speed(): a pure-Python reference loop) the wall-clock tests' bounds were judged on: the
+# slowest figure measured where they passed, 29-37 ms on the 2-core AMD EPYC VM beside a running graph
+# (docs/testing.md). A test needing more says so: ``@pytest.mark.wallclock(host_ms=...)``.
+WALLCLOCK_HOST_MS = 40.0
+
+
+def pytest_collection_modifyitems(items):
+    """A graph test runs on the wall clock (``wallclock``: the serial pass of ``make test``) unless it is marked
+    ``lockstep``: simulated time, whose figures do not depend on the host's speed.
+    """
+    for item in items:
+        if item.get_closest_marker("graph") is not None and item.get_closest_marker("lockstep") is None:
+            item.add_marker(pytest.mark.wallclock)
+
+
 @pytest.fixture(scope="session")
 def geometry():
     from hexa_description import load_geometry
@@ -83,8 +98,26 @@ def pytest_runtest_call(item):
                                             f"took {100 * share:.0f} % of the CPU (steal) meanwhile")
 
 
-def host_speed() -> float:
-    """A fixed pure-Python workload's best time of ten [ms]: a figure of the host's single-core speed beside the
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """A wall-clock test that failed on a host slower than it can judge (host_speed() now, the load included,
+    above what it needs) fails with that reason first, not with a bare timing miss.
+    """
+    outcome = yield
+    report = outcome.get_result()
+    marker = item.get_closest_marker("wallclock")
+    if marker is None or report.when != "call" or not report.failed:
+        return
+    need = marker.kwargs.get("host_ms", WALLCLOCK_HOST_MS)
+    now = host_speed(3)
+    if now > need:
+        report.longrepr = (f"HOST TOO SLOW to judge this wall-clock test: the reference loop took {now:.1f} ms at the "
+                           f"failure, the test needs at most {need:.0f} ms (tests/conftest.py, docs/testing.md); what "
+                           f"failed:\n{report.longrepr}")
+
+
+def host_speed(runs: int = 10) -> float:
+    """A fixed pure-Python workload's best time of ``runs`` [ms]: a figure of the host's single-core speed beside the
     graph tests' results (a timing-bound test's failure means little on a host several times slower).
     """
     def once() -> float:
@@ -92,7 +125,7 @@ def host_speed() -> float:
         for i in range(300_000):
             total += i * i
         return time.perf_counter() - start
-    return 1e3 * min(once() for _ in range(10))
+    return 1e3 * min(once() for _ in range(runs))
 
 
 def pytest_sessionstart(session):

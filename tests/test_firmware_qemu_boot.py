@@ -20,6 +20,9 @@ from hexa_hw_bridge import protocol as p
 from hexa_hw_emulators.board import BoardConfig, firmware_config
 from hexa_kinematics import HexaKinematics
 
+# QEMU runs the image in real time and the host codec waits for it on the wall clock (0.3-1 s): the serial pass's
+pytestmark = pytest.mark.wallclock
+
 CONFIG = firmware_config(BoardConfig(), False)   # the QEMU image's numbers: board.yaml, without the DAQ
 PERIOD_US, WATCHDOG_US = CONFIG.period_us, CONFIG.watchdog_us
 PWM_TOP, SUPPLY_MV = CONFIG.pwm_top, CONFIG.supply_mv

@@ -33,6 +33,7 @@ def supervisor_diagnostics(probe: Probe) -> list[dict]:
             for s in d.status if s.name == SUPERVISOR]
 
 
+@pytest.mark.lockstep
 def test_the_supervisors_services_and_parameters_on_the_lockstep_graph(tmp_path):
     """The tare forwarded, a learning trial framed by the services, its ~/iteration, ~/impedance and ~/force_error,
     ~/reset_learning, the compliance, live parameters (zeta_policy reject and project), the collision latch and its

@@ -247,6 +247,9 @@ def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emula
     assert probe.take(names.JOINT_STATES) == []
 
 
+@pytest.mark.claim("docs/hardware.md", "FeedbackFt at 100 Hz beside the 200 Hz Feedback at 115200 baud",
+                   "readings at a subscriber >= 90 % of the board's latches over their span; stamps on the 10 ms grid; "
+                   "the tare to within 0.1 N")
 def test_the_ft_sensor_through_the_board(tmp_path, emulators):
     """Hardware in the loop (``hexa_board_emulator --plant pybullet``) with a DAQ wired to the board (``ft:=board``):
     the hw graph publishes /ft_sensor/wrench from the board's FeedbackFt frames at 100 Hz on the board's latches

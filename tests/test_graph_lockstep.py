@@ -106,6 +106,9 @@ def runner_trace(graph, seconds: float = RUN) -> dict[str, dict[int, np.ndarray]
             names.APPLIED_VOLTAGE: {s: v for s, v in as_dict("applied").items() if s > 0}}
 
 
+@pytest.mark.lockstep
+@pytest.mark.claim("docs/simulation.md", "give bit-identical `/joint_states`, applied voltages, x_c and x_r over "
+                   "12 s of the helix and of a touch", "array equality, every stamp, processes and composed")
 @pytest.mark.parametrize("task", ["helix", "contact"])
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
 def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):
@@ -134,6 +137,7 @@ def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):
         assert np.nanmax(np.linalg.norm(tr["true_force"], axis=1)) > 1.0
 
 
+@pytest.mark.lockstep
 def test_learning_trials_through_the_lockstep_graph_equal_in_process(tmp_path, hexa):
     """Two learning trials of the contact experiment (the demo's run_contact_graph against run_ilc): the iteration
     logs the supervisor publishes equal the in-process ones, value for value; ``hexa report BAG`` rebuilds them from

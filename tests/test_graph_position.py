@@ -27,6 +27,7 @@ MODELS = [m.model for m in MOTORS.motors]
 GAINS = study_gains(MODELS)
 
 
+@pytest.mark.lockstep
 @pytest.mark.parametrize("mode", ["continuous", "double_loop"])
 def test_the_helix_through_the_lockstep_graph_equals_in_process(mode):
     """Hexa experiment position --graph: the encoders and x_d received over DDS are the in-process run's at every

@@ -63,7 +63,10 @@ def wrenches(observer: Probe, seconds: float) -> np.ndarray:
     receive time: readings published before a tare may arrive after it.
     """
     t_from = last_stamp(observer, names.FT_WRENCH)
-    assert wait_until(lambda: last_stamp(observer, names.FT_WRENCH) >= t_from + seconds, 10.0 + 2 * seconds)
+    # in lockstep the graph's time runs as fast as the host lets it (0.38x real time here idle; 1 s of it took more
+    # than 12 s of wall time beside the parallel pass): the wall-clock bound only says that the graph stopped
+    assert wait_until(lambda: last_stamp(observer, names.FT_WRENCH) >= t_from + seconds, 60.0 * seconds), \
+        "the graph's time stopped"
     msgs = [m for _, m in observer.take(names.FT_WRENCH) if t_from < stamp_to_seconds(m.header.stamp)]
     assert msgs and all(m.header.frame_id == names.FT_FRAME for m in msgs)
     return np.array([msg_to_wrench(m) for m in msgs])
@@ -77,6 +80,7 @@ def closure_mm(observer: Probe, t_from: float) -> np.ndarray:
     return np.array(values)
 
 
+@pytest.mark.lockstep
 def test_helix_on_pybullet_with_ft_tare(tmp_path, observer):
     """At rest before the helix: the F/T reads the tool's weight, and after the zero service ~0. Then one helix
     turn: the true plate pose (ground truth) follows x_d, the plant's closure error stays <= 0.05 mm. In lockstep

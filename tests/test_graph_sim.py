@@ -43,6 +43,7 @@ def observer():
     obs.close()
 
 
+@pytest.mark.lockstep
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
 def test_helix_tracking_and_live_gains(tmp_path, composed):
     observer = Probe({names.PLATE_POSE: PoseStamped, names.POSE_DESIRED: PoseStamped,
@@ -140,6 +141,9 @@ def motor_error(observer, k: int, t_from: float, t_to: float) -> float:
     return float(np.sqrt(np.mean((resample(tm[m], tr, ref[:, k:k + 1])[:, 0] - meas[m, k]) ** 2)))
 
 
+@pytest.mark.claim("docs/testing.md", "killing a PID process makes the plant apply 0 V to that motor within the "
+                   "command timeout plus 20 ms",
+                   "the first 0 V message after the SIGKILL <= timeout + 20 ms; 0 V kept 0.5 s")
 def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     timeout = 0.1
     graph = sim_graph(tmp_path, hexa_plant={"input_timeout": timeout})

@@ -134,6 +134,10 @@ def reply_after(page, click) -> str:
     return page.get_by_test_id("message").inner_text()
 
 
+@pytest.mark.claim("docs/panel.md",
+                   "SET ZERO POINT, start learning, run the touch, stop learning (an iteration row appears)",
+                   "the tare's removed offset is the reading before it; 0 within 0.05 N after; the row is the "
+                   "published iteration to 3 decimals")
 def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     """Headless Chromium (Debian's, through playwright) on the panel of the running sim graph (PyBullet: its F/T
     sensor reads the tool's weight, which the tare removes; the trajectory holds home until the page runs the
