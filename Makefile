@@ -62,7 +62,7 @@ test: setup
 	rest=$$?; cat .ros_log/summary.txt; test $$graph -eq 0 -a $$rest -eq 0
 
 test-fast: setup
-	$(PY) -m pytest -m "not slow" -n 2
+	$(PY) -m pytest -m "not slow and not wallclock" -n 2 && $(PY) -m pytest -m "wallclock and not slow"
 
 demo: setup
 	$(PY) -m hexa_control.experiments.demo

@@ -30,20 +30,42 @@ def _is_claim(node: ast.expr) -> bool:
             and isinstance(node.func.value, ast.Attribute) and node.func.value.attr == "mark")
 
 
+def _claims_of(path: Path) -> list[Claim]:
+    """The claim markers decorating the test functions (and methods: ``Class::test``) of one file; ValueError for a
+    claim marker anywhere else (``pytestmark``, ``pytest.param``), which the table would miss, or with arguments
+    that are not three literal strings.
+    """
+    tree = ast.parse(path.read_text(), str(path))
+    claims: list[Claim] = []
+
+    def visit(node: ast.AST, prefix: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.ClassDef):
+                visit(child, f"{prefix}{child.name}::")
+            elif isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                test = f"tests/{path.name}::{prefix}{child.name}"
+                for decorator in child.decorator_list:
+                    if _is_claim(decorator):
+                        try:
+                            args = [ast.literal_eval(a) for a in decorator.args]
+                        except ValueError as err:
+                            raise ValueError(f"{test}: claim(doc, quote, bound) takes literal strings "
+                                             f"({err})") from None
+                        if len(args) != 3 or decorator.keywords or not all(isinstance(a, str) and a for a in args):
+                            raise ValueError(f"{test}: claim(doc, quote, bound) takes three non-empty strings")
+                        claims.append(Claim(*args, test=test))
+
+    visit(tree, "")
+    used = sum(1 for node in ast.walk(tree) if _is_claim(node))
+    if used != len(claims):
+        raise ValueError(f"{path.name}: {used - len(claims)} claim marker(s) not on a test function's decorators "
+                         f"(the table takes only those)")
+    return claims
+
+
 def collect(tests: Path = TESTS) -> list[Claim]:
     """Every claim marker on a test function of ``tests``/test_*.py, by doc, then test."""
-    claims = []
-    for path in sorted(tests.glob("test_*.py")):
-        for node in ast.walk(ast.parse(path.read_text(), str(path))):
-            if not isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                continue
-            for decorator in node.decorator_list:
-                if _is_claim(decorator):
-                    args = [ast.literal_eval(a) for a in decorator.args]
-                    if len(args) != 3 or not all(isinstance(a, str) and a for a in args):
-                        raise ValueError(f"{path.name}::{node.name}: claim(doc, quote, bound) takes three "
-                                         f"non-empty strings, got {args}")
-                    claims.append(Claim(*args, test=f"tests/{path.name}::{node.name}"))
+    claims = [c for path in sorted(tests.glob("test_*.py")) for c in _claims_of(path)]
     return sorted(claims, key=lambda c: (c.doc, c.test, c.quote))
 
 

@@ -28,10 +28,11 @@ settings.load_profile("hexa")
 _SPEED = pytest.StashKey[float]()
 
 
-# [ms] the host speed (host_speed(): a pure-Python reference loop) the wall-clock tests' bounds were judged on: the
-# slowest figure measured where they passed, 29-37 ms on the 2-core AMD EPYC VM beside a running graph
-# (docs/testing.md). A test needing more says so: ``@pytest.mark.wallclock(host_ms=...)``.
-WALLCLOCK_HOST_MS = 40.0
+# [ms] the host speed (host_speed(): a pure-Python reference loop, measured at a failure, after the test's call:
+# its graph stopped, so the host's own speed and whatever else loads it) the wall-clock tests' bounds were judged
+# on: the slowest idle figure where they passed, 16-18 ms on the 2-core AMD EPYC VM (7.8-10 ms on this machine
+# kind; docs/testing.md). A test that needs a faster host says so: ``@pytest.mark.wallclock(host_ms=...)``.
+WALLCLOCK_HOST_MS = 20.0
 
 
 def pytest_collection_modifyitems(items):
@@ -39,7 +40,8 @@ def pytest_collection_modifyitems(items):
     ``lockstep``: simulated time, whose figures do not depend on the host's speed.
     """
     for item in items:
-        if item.get_closest_marker("graph") is not None and item.get_closest_marker("lockstep") is None:
+        if item.get_closest_marker("graph") is not None and item.get_closest_marker("lockstep") is None \
+                and item.get_closest_marker("wallclock") is None:
             item.add_marker(pytest.mark.wallclock)
 
 

@@ -137,7 +137,7 @@ def assert_clean_exit(launcher: Launcher, codes: dict[str, int]) -> None:
 
     One exception, printed and not failed: a node that stopped as asked, whose teardown then stalled in rclpy's C++
     and ended itself at the limit (hexa_msgs_py.node: the dump, TEARDOWN_STALL, and TEARDOWN_EXIT), a library fault
-    seen 3 times in two full runs of the graph tests before its workaround (docs/testing.md). A teardown that is not
+    seen 3 times in two full runs of the graph tests (docs/testing.md). A teardown that is not
     bounded (the launcher had to SIGTERM or SIGKILL the node) fails.
     """
     bad = dict(launcher.exits) | {label: code for label, code in codes.items() if code != 0}

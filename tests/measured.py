@@ -19,7 +19,7 @@ def assert_measured(name: str, value, measured, rel: float = REL, abs_tol: float
     """
     value, measured = np.asarray(value, dtype=float), np.asarray(measured, dtype=float)
     tolerance = np.maximum(rel * np.abs(measured), abs_tol)
-    off = np.abs(value - measured) > tolerance
+    off = ~(np.abs(value - measured) <= tolerance)   # a NaN figure (no touch, an empty window) is off too
     assert not np.any(off) and value.shape == measured.shape, (
         f"{name}: {np.round(value, 6).tolist()} against the measured {np.round(measured, 6).tolist()} "
         f"(tolerance {np.round(tolerance, 6).tolist()}): a regression, or an intended change to re-measure")

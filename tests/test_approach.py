@@ -204,6 +204,6 @@ def test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it():
     log = approach.end_trial()
     assert at_touch is not None
     assert log.surface[2] == pytest.approx(at_touch, abs=1e-12)   # the reference at the touch, no lag added
-    # 1.5 mm above where x_c met the surface, less the 0.1 mm that 0.2 N (touch_force) compresses it and the
-    # force's low-pass (touch_cutoff_hz) at 0.6 mm/s
-    assert log.surface[2] == pytest.approx(SURFACE + lead, abs=2e-4)
+    # 1.5 mm above where x_c met the surface, less the 0.13 mm that 0.2 N (touch_force) compresses it and the
+    # force's low-pass (touch_cutoff_hz) take at 0.6 mm/s: measured -1.6328 mm
+    assert log.surface[2] == pytest.approx(SURFACE + lead - 0.1328e-3, abs=1e-6)

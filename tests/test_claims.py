@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from claims import BEGIN, collect, normalised, render, table_in
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -24,3 +25,16 @@ def test_every_claim_is_still_what_its_doc_says():
 
 def test_the_claims_table_is_generated_from_the_markers():
     assert table_in(ROOT / "docs" / "testing.md") == render(collect()), "run `make docs`"
+
+
+def test_a_claim_the_table_would_miss_is_refused(tmp_path):
+    case = tmp_path / "test_elsewhere.py"
+    case.write_text('import pytest\npytestmark = pytest.mark.claim("README.md", "a", "b")\n')
+    with pytest.raises(ValueError, match="not on a test function's decorators"):
+        collect(tmp_path)
+    case.write_text('import pytest\nQ = "a"\n@pytest.mark.claim("README.md", Q, "b")\ndef test_x():\n    pass\n')
+    with pytest.raises(ValueError, match="test_x: claim\\(doc, quote, bound\\) takes literal strings"):
+        collect(tmp_path)
+    case.write_text('import pytest\nclass TestA:\n    @pytest.mark.claim("R.md", "a", "b")\n'
+                    '    def test_y(self):\n        pass\n')
+    assert [c.test for c in collect(tmp_path)] == ["tests/test_elsewhere.py::TestA::test_y"]

@@ -38,7 +38,8 @@ def test_learning_on_an_obstacle_it_is_not_told_of():
     assert finals[-1] <= 0.5
 
 
-# Fig. 25's run on the paper's path, with the paper law's learnt impedance (~220 N s/m, ~45 N/m). Measured
+# Fig. 25's run on the paper's path, at an impedance near the paper law's learnt one (220 N s/m, 45 N/m; the
+# table's run learns 169, 60: docs/control.md). Measured
 # (2026-12-24, the in-process run and the command's print of it): while sliding max |F| 2.52 N, max |T| 0.0542 N m,
 # in contact 88.0 % of the time, RMS error x 0.49 mm, y 0.21 mm; the plate 3.26 mm lower at the far end. The
 # paper's 1.785 N and 0.0512 N m are not met on this path (docs/control.md; the force path below the position

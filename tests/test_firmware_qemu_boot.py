@@ -20,7 +20,8 @@ from hexa_hw_bridge import protocol as p
 from hexa_hw_emulators.board import BoardConfig, firmware_config
 from hexa_kinematics import HexaKinematics
 
-# QEMU runs the image in real time and the host codec waits for it on the wall clock (0.3-1 s): the serial pass's
+# QEMU runs the image in real time and the host codec waits for it on the wall clock (0.3-1 s): a wall-clock test
+# (it failed twice beside the parallel pass's load, and passed alone), run in make test's serial pass
 pytestmark = pytest.mark.wallclock
 
 CONFIG = firmware_config(BoardConfig(), False)   # the QEMU image's numbers: board.yaml, without the DAQ

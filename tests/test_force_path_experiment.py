@@ -32,6 +32,7 @@ def test_the_force_loop_holds_a_light_touch_on_a_stiff_surface():
     goals = [abs(r.final_force - 0.3) <= 0.1 and r.peak_force <= 1.0 and r.contact_share_final >= 0.95
              and r.contact_losses == 0 for r in later]
     assert goals[-1], later[-1]   # iteration 15: the issue's judgement
+    assert_measured("iteration 15's peak, final [N]", [later[-1].peak_force, later[-1].final_force], [0.75, 0.279])
     # from iteration 5 on the force is held, whatever the touch did
     assert sum(abs(r.final_force - 0.3) <= 0.1 for r in later) >= 10, [r.final_force for r in later]
     assert sum(goals) >= 4, [(r.peak_force, r.contact_losses) for r in later]

@@ -148,7 +148,7 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
     """Launch ``graph``; once the plate (``pose_topic``: the ground truth, or FK of the encoders) has settled at home
     (its position varied by less than ``settled_within`` [m] over the last second), watch it for ``seconds``, fuzz
     SUBSCRIBED for ``seconds``, then hostile parameters on every node and a valid kp; what was seen. Not settled
-    within 30 s, it goes on from where the plate is (``out["settled"]`` says which).
+    within 60 s, it goes on from where the plate is (``out["settled"]`` says which).
     """
     rng = np.random.default_rng(16)
     # two probes: the observer stays to the end; the watch (the fuzzer's publishers, the plate pose and the
@@ -167,7 +167,7 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
             poses = plate_poses(watch.take(pose_topic)[-200:])
             return len(poses) >= 100 and np.ptp(poses[:, :3], axis=0).max() < settled_within
 
-        out["settled"] = wait_until(settled, 30.0) is not None
+        out["settled"] = wait_until(settled, 60.0) is not None
         rest = plate_poses(watch.take(pose_topic)[-200:]).mean(axis=0)
         # the same window without hostile messages first: the hold's own wander, to compare the fuzzing's with
         t_quiet = time.monotonic()
@@ -253,8 +253,9 @@ def assert_nothing_taken(out: dict) -> None:
                    "0.5 x sent <= dropped <= sent per node and input; the true plate within the hold band; settled")
 def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
     graph = sim_graph(tmp_path, backend="pybullet", clock="wall", hexa_trajectory={"start_delay": 60.0})
-    # settled: within 0.1 mm over a second, waited for up to 30 s; a slow CI host's hold did not get there, and the
-    # drift is then judged from the plate's mean over its last second before the quiet window, as it is otherwise
+    # settled: within 0.1 mm over a second, waited for up to 60 s (a slow CI host's hold did not get there in 30 s,
+    # when the result was not asserted; the drift is judged from the plate's mean over its last second before the
+    # quiet window). Not settled fails: the fuzzing's drift would be judged against a plate still moving
     out = fuzz(graph, names.TRUE_PLATE_POSE, settled_within=1e-4)
     assert_nothing_taken(out)
     # the robot did not move because of it: the plate's true pose stayed within the hold's band (each arm within an

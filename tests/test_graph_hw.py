@@ -301,9 +301,9 @@ def test_the_ft_sensor_through_the_board(tmp_path, emulators):
     assert np.all(off < 0.05) and len(steps) <= 3, (off.max(), steps)
     # every frame the board sent reached the bridge whole
     assert int(values[-1]["sequence_gaps"]) == 0 and int(values[-1]["crc_errors"]) == 0, values[-1]
-    # and reached this subscriber: the readings against the board's own latches over their span (its 10 ms grid,
-    # by the stamps), not against the wall clock, which a loaded host stretches (a loaded CI host delivered 69-97 a
-    # second). Measured idle: 300 readings over 300-307 latches; at least 90 % of the latches
+    # and reached this subscriber: the readings against the latches of the board's 10 ms grid their stamps span (a
+    # gap check on the board's clock, not against the wall clock, which a loaded host stretches: a loaded CI host
+    # delivered 69-97 a second). Measured idle: 300 readings over 300-307 latches; at least 90 % of the latches
     assert len(got) >= 0.9 * latches, (len(got), latches)
     assert abs(untared + 0.05 * 9.81) < 0.1, untared   # the tool (50 g) hangs from the sensor
     assert answer.success and "forwarded to /hexa_bridge/zero_ft_sensor" in answer.message, answer.message

@@ -17,13 +17,9 @@ import time
 from hexa_msgs_py.node import teardown
 
 class Executor:
-    def __init__(self):
-        self.removed = []
-    def remove_node(self, node):
-        self.removed.append(node)
     def shutdown(self):
         time.sleep({sleep})   # a teardown step that hangs (60 s: for ever, as rclpy's did) or not
-        print("removed", self.removed)
+        print("shut down")
 
 class Node:
     def destroy_node(self):
@@ -52,9 +48,8 @@ def test_a_teardown_that_hangs_dumps_where_and_ends_the_process_at_the_limit():
     assert took < 10.0, took
 
 
-def test_a_teardown_within_the_limit_takes_the_nodes_off_the_executor_first_and_returns():
+def test_a_teardown_within_the_limit_runs_to_its_end_and_returns():
     done, _ = run(0.0)
     assert done.returncode == 0, done.stderr
     assert TEARDOWN_STALL not in done.stderr
-    lines = done.stdout.splitlines()
-    assert lines[0].startswith("removed [<__main__.Node") and lines[1:] == ["destroyed", "returned"], lines
+    assert done.stdout.splitlines() == ["shut down", "destroyed", "returned"], done.stdout

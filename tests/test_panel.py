@@ -186,6 +186,7 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
             page.wait_for_function("document.querySelectorAll('#iterations tbody tr').length > 0", timeout=10000)
             out["rows"] = [[c.inner_text() for c in row.locator("td").all()]
                            for row in page.locator("#iterations tbody tr").all()]
+            wait_until(lambda: probe.take(ITERATION), 5.0)   # the probe's copy may come after the page's
             out["iterations"] = [{v.key: v.value for v in st.values} for _, m in probe.take(ITERATION)
                                  for st in m.status]
             out["estop_sim"] = reply_after(page, page.get_by_test_id("btn-estop").click)

@@ -173,9 +173,6 @@ def ros_session(prefix: str = "hexa_cli", *, parameter_services: bool = False) -
             try:
                 session.stop_thread()
             finally:
-                # the node leaves the executor first, as the nodes' own teardown does (hexa_msgs_py.node.teardown:
-                # a workaround for rclpy's destroy_node stalling in destroy_when_not_in_use)
-                executor.remove_node(node)
                 executor.shutdown()
                 node.destroy_node()
     finally:

@@ -21,7 +21,11 @@ touch at reference a_t, moving at v_t toward the surface:
     margin^{k+1} = margin + v_t lag      (the lag correction is trusted to 100 %)
     v^{k+1} = min(speed, max(min_speed, v_t clip(f_peak / max(peak^k, f_touch), 1/2, 2)))
 
-with peak^k the low-passed force's peak after the touch (a touch's peak grows with the speed it is met at). The
+with peak^k the low-passed force's peak after the touch (a touch's peak grows with the speed it is met at). An
+axis another loop holds (the motor force path: ``hold`` in :meth:`GuardedApproach.step`) keeps that loop's
+reference through the touch, and learns s^{k+1} = a_t, without the lag term (the plate falls ahead of that
+reference through the gearboxes' play: docs/control.md, the force path's knock); its margin, speed and release
+keep the formulas above. The
 trial also reports whether the plate lifted off while held (the low-passed force below half ``touch_force``): the
 supervisor then stiffens the impedance. Without a learnt surface (the first trial) the axis approaches as x_d
 does. Units: m, m/s, N, s; the task frame of the impedance.

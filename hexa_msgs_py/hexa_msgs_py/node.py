@@ -30,9 +30,12 @@ LEVELS = {"ok": OK, "warning": WARN, "error": ERROR}   # the rclpy-free cores' l
 # [s] a stopped node's rclpy/DDS teardown taking longer than this dumps every thread's Python stack on stderr and
 # ends the process at once with TEARDOWN_EXIT (faulthandler: from a C thread, so also while a C++ call holds the GIL,
 # where rclpy's C++ teardown hung in destroy_when_not_in_use past hexa launch's 5 s SIGINT grace, until its SIGTERM;
-# cf. ros2/rclpy#944, ros2/launch#124): teardown is bounded. The dump names where; tests/graph_tools.assert_clean_exit
-# reports such a stop apart from a crash, and fails a node that needed the launcher's SIGTERM.
-TEARDOWN_LIMIT = 3.0
+# cf. ros2/rclpy#944, ros2/launch#124): teardown is bounded. Above the waits the nodes build in (the bridge's I/O
+# and service threads, about 4 s at most; the F/T driver's 3 s), below that grace. The dump names where;
+# tests/graph_tools.assert_clean_exit reports such a stop apart from a crash, and fails a node that needed the
+# launcher's SIGTERM. Exiting skips what teardown had left (a bridge's link.close(): the board's watchdog then
+# stops the motors, as it does when the launcher's SIGKILL ends a hung one).
+TEARDOWN_LIMIT = 4.5
 TEARDOWN_STALL = "Timeout ("   # how faulthandler's dump begins
 TEARDOWN_EXIT = 1              # the exit status faulthandler's dump_traceback_later(exit=True) ends the process with
 
@@ -83,17 +86,12 @@ def spin_until_signal(nodes: list[Node]) -> None:
 
 
 def teardown(executor, nodes: list[Node], limit: float = TEARDOWN_LIMIT) -> None:
-    """Take ``nodes`` off ``executor``, shut it down, destroy the nodes and shut rclpy down; if that takes longer than
-    ``limit`` [s], every thread's stack goes to stderr and the process ends with TEARDOWN_EXIT (bounded: a node whose
-    teardown hangs in the library still stops).
-
-    The nodes leave the executor first (OUR CHOICE, a workaround): the stalls seen hung in ``destroy_node``'s
-    ``destroy_when_not_in_use``, the node still in use by the EventsExecutor's C++ side after its shutdown.
+    """Shut ``executor`` down, destroy ``nodes`` and shut rclpy down; if that takes longer than ``limit`` [s], every
+    thread's stack goes to stderr and the process ends with TEARDOWN_EXIT (bounded: a node whose teardown hangs in
+    the library still stops). For a node process's end only: it may end the process.
     """
     faulthandler.dump_traceback_later(limit, exit=True, file=sys.stderr)
     try:
-        for node in nodes:
-            executor.remove_node(node)
         executor.shutdown()
         for node in nodes:
             node.destroy_node()
