@@ -84,12 +84,14 @@ def helix_error(probe: Probe) -> tuple[float, float]:
     return float(np.sqrt(np.mean(err ** 2))), float(np.median([np.sqrt(np.mean(q ** 2)) for q in quarters]))
 
 
-def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int, settle: float = 0.3) -> float:
+def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, k: int,
+                                 settle: float = 0.3) -> tuple[float, int]:
     """SIGKILL PID ``node`` once ``topic`` (JointState, effort = voltages [V]) drives motor ``k``; asserts that motor
     ``k`` then goes to 0 V and stays there over ``settle`` s while the others are driven in half of the messages at
-    least (a stall of the host over the timeout cuts them all); returns when motor ``k`` got 0 V: the stamp of the
-    first message at 0 V after the kill, less the kill's time [s] (what docs/testing.md bounds: a stall of the
-    publisher delays it and counts, as a late 0 V would on the rig).
+    least (a stall of the host over the timeout cuts them all); returns when motor ``k`` got 0 V, the stamp of the
+    first message at 0 V after the kill less the kill's time [s] (a stall of the publisher delays it and counts), and
+    how many messages drove it between (the plant's simulated ticks: a plant stall longer than its MAX_CATCH_UP
+    pauses its world, and drives nothing).
     """
     voltages = lambda: probe.take(topic)   # noqa: E731
     assert wait_until(lambda: voltages() and voltages()[-1][1].effort[k] != 0.0, 5.0) is not None, \
@@ -109,7 +111,7 @@ def kill_and_wait_for_zero_volts(launcher, probe: Probe, topic: str, node: str, 
     assert all(e[k] == 0.0 for e in since), f"motor {k + 1} stays at 0 V"
     others = np.mean([any(v != 0.0 for i, v in enumerate(e) if i != k) for e in since])
     assert others >= 0.5, f"the other motors were driven in only {others:.0%} of the messages"
-    return zero - killed
+    return zero - killed, len(driven)
 
 
 def node_values(probe: Probe, node: str, since: float = 0.0) -> list[dict]:

@@ -208,7 +208,8 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within input_timeout
         timeout = 0.1   # BridgeParams.input_timeout, hw_params.yaml
-        zero_ms = 1e3 * kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
+        zero, _ = kill_and_wait_for_zero_volts(launcher, probe, names.BRIDGE_VOLTAGE, "motor_3_pid", 2)
+        zero_ms = 1e3 * zero
         # its last command came before the kill; 0 V within the timeout of it, plus the 10 ms keepalive and
         # scheduling
         assert zero_ms <= 1e3 * timeout + 20.0, f"motor 3 got 0 V {zero_ms:.0f} ms after the kill"
