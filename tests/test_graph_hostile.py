@@ -34,9 +34,11 @@ pytestmark = [pytest.mark.slow, pytest.mark.graph]
 SUBSCRIBED = {names.JOINT_STATES: JointState, names.JOINT_REFERENCE: JointState, names.POSE_REFERENCE: PoseStamped,
               names.POSE_DESIRED: PoseStamped, names.PLATE_POSE: PoseStamped, names.FT_WRENCH: WrenchStamped}
 BUILT_IN = {"use_sim_time", "start_type_description_service"}   # rclpy's own parameters
-# the nodes' input names in their dropped_by_input counts, and the fuzzed topic each comes on
-INPUT_TOPICS = {"joint state": names.JOINT_STATES, "joint reference": names.JOINT_REFERENCE, "pose": names.PLATE_POSE,
-                "F/T reading": names.FT_WRENCH, "pose reference": names.POSE_REFERENCE}
+# each node's fuzzed inputs, by their names in its dropped_by_input counts, and the topics each comes on
+INPUTS = {"/hexa_supervisor": {"pose": (names.PLATE_POSE, names.POSE_DESIRED), "F/T reading": (names.FT_WRENCH,)},
+          "/hexa_kinematics": {"joint state": (names.JOINT_STATES,), "pose reference": (names.POSE_REFERENCE,)}}
+INPUTS |= {f"/motor_{i}_pid": {"joint state": (names.JOINT_STATES,), "joint reference": (names.JOINT_REFERENCE,)}
+           for i in range(1, 7)}
 
 
 def hostile_stamp(rng) -> Time:
@@ -220,26 +222,19 @@ def assert_nothing_taken(out: dict) -> None:
     print("received [1/s] before the fuzzing", out["quiet_rate"], "after", out["recent"])
     rates = out["recent"], out["quiet_rate"]
     assert all(out["recent"][t] >= 0.9 * out["quiet_rate"][t] for t in out["recent"]), rates
-    # every node dropped, and counted by input in its diagnostics, what came on each of its fuzzed inputs
-    inputs = {"/hexa_supervisor": ("pose", "F/T reading"), "/hexa_kinematics": ("joint state", "pose reference")}
-    inputs |= {f"/motor_{i}_pid": ("joint state", "joint reference") for i in range(1, 7)}
+    # every node dropped, and counted by input in its diagnostics, what came on each of its fuzzed inputs: no more
+    # than were sent (every fuzzed message is invalid, each dropped once), and at least half (reliable keep-last-10
+    # readers lose messages when their process stalls for 50 ms). Measured idle, sim and hw graphs: every one sent
+    # dropped, but one of the kinematics' pose references (69 of 70, 66 of 67). (The supervisor's "pose" is x_c and
+    # x_d: it drops the fuzzing of both topics; an earlier note here took its twice as many for genuine x_c out of
+    # the workspace)
     counts = out["counts"]
-    for node, what in inputs.items():
+    print("sent", out["sent"], "dropped", {n: counts[n]["dropped_by_input"] for n in INPUTS})
+    for node, what in INPUTS.items():
         by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
-        assert all(int(by_input.get(w, 0)) > 0 for w in what), (node, by_input)
-    # the drops against what was sent, on each fuzzed input: no more than were sent (every fuzzed message is
-    # invalid, each dropped once), and at least half (reliable keep-last-10 readers lose messages when their process
-    # stalls for 50 ms). Measured idle, sim and hw graphs: every one sent dropped, but one of the kinematics' pose
-    # references (69 of 70, 66 of 67). (The supervisor's "pose" is x_c and x_d: it drops the fuzzing of both topics;
-    # an earlier note here took its twice as many for genuine x_c out of the workspace)
-    print("sent", out["sent"], "dropped", {n: counts[n]["dropped_by_input"] for n in inputs})
-    for node, what in inputs.items():
-        by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
-        for w in what:
-            topics = (names.PLATE_POSE, names.POSE_DESIRED) if (node, w) == ("/hexa_supervisor", "pose") else \
-                (INPUT_TOPICS[w],)
+        for w, topics in what.items():
             sent, dropped = sum(out["sent"][t] for t in topics), int(by_input.get(w, 0))
-            assert 0.5 * sent <= dropped <= sent, (node, w, sent, dropped)
+            assert 0 < 0.5 * sent <= dropped <= sent, (node, w, sent, dropped, by_input)
     # what the controllers were told did not change: the genuine x_r and theta_r (the valid messages on those
     # topics; the fuzzer's are invalid by construction) stayed where they were before the fuzzing
     for topic, values in out["told"].items():
