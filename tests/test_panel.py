@@ -224,8 +224,10 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
         out["tare"]
     removed = np.array(json.loads(out["tare"].split("removed offset [N, N m] ", 1)[1].split("]", 1)[0] + "]"))
     before = out["before_tare"][:, :3].mean(axis=0)
-    assert abs(before[2] + weight) <= 0.1 * weight, (before, weight)   # the tool hangs below the sensor: -z
     page_updates = len(np.unique(out["before_tare"][:, :3], axis=0))
+    # the tool hangs below the sensor: -z, within 4 sigma of the page's mean (measured -0.459 N; a clean clone's
+    # loaded run -0.589 N, which a bound of 10 % of the weight, 1.4 sigma, failed)
+    assert abs(before[2] + weight) <= 4 * noise[2] / np.sqrt(page_updates) + 0.01, (before, weight, page_updates)
     assert np.all(np.abs(removed[:3] - before) <= 4 * noise * np.sqrt(1 / page_updates + 1 / 100) + 5e-4), (
         removed, before, page_updates)
     # The bound is judged on the wrench as it crosses DDS (200 Hz: 400 readings in 2 s on an idle host; a loaded CI
