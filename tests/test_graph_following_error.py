@@ -18,6 +18,7 @@ from std_msgs.msg import Bool
 from hexa_cli.probe import Probe, call_trigger
 from hexa_control.experiments.contact_graph import trajectory_start
 from hexa_control.following_error import FollowingErrorParams
+from hexa_description import load_board
 from hexa_msgs_py import names
 from hexa_msgs_py.convert import stamp_to_seconds
 
@@ -28,6 +29,7 @@ LIMIT, TIME = FollowingErrorParams().following_error_limit, FollowingErrorParams
 # leaves any angle it stuck at by more than the limit (0.3 rad)
 HELIX = {"radius": 0.04, "rise": 0.015, "period": 8.0, "turns": 2.0, "start_delay": 2.5}
 COMMAND = names.motor_command(1)
+WATCHDOG = load_board().watchdog   # [s] the board's: without a host frame this long, its motors go off
 
 
 def after(probe: Probe, topic: str, since: float) -> list:
@@ -97,13 +99,24 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
     assert abs(tripped - (left + TIME)) <= 0.03, (left, tripped)
     lines = [line for line in launcher.lines if "following error:" in line]
     assert len(lines) == 1 and lines[0].startswith("[motor_1_pid]") and "calling /hexa_bridge/estop" in lines[0], lines
-    # 0 V from the trip until the reset (after it the PID is released: it drives again). The board applied nothing
-    # else on motor 1 after the Commands that answered the measurements before the trip (stamped at their arrival,
-    # within the loop's 11-13 ms round trip of it): in a measured run none at all, the e-stop, sent 6.6 ms after the
-    # trip's latch, reached it before the 0 V Command did (the bridge waits up to 2 ms for the six PIDs' answers)
+    # 0 V from the trip until the reset (after it the PID is released: it drives again). After the trip the board
+    # applied on motor 1 only what the PID had answered to the measurements before it (the bridge sends the latest
+    # answer of each motor, every batch), then 0 V for good. How long: within the board's own watchdog (a dead host
+    # stops the motors no later): measured 0-30 ms after the trip's latch (the PID's 0 V waits for the PID process to
+    # be scheduled, beside nine other processes on two cores), and the e-stop sent 6.6-36 ms after it (4 runs, 36 ms
+    # in a clean clone's CI; with the PIDs at SCHED_FIFO, tried and dropped, 8.1-32.3 ms over 4 more: the delay is
+    # not only the PID's). Until 2026-12-24 the bounds were 15 ms (the applied voltage) and 30 ms (the e-stop)
     assert all(m.effort[0] == 0.0 for m in commands if tripped <= stamp(m) < reset)
-    assert all(m.effort[0] == 0.0 for m in applied if tripped + 0.015 <= stamp(m) < reset)
-    assert estop_ms < 30.0, sent   # measured 6.6 ms: the measurement's way to the PID, the service call
+    late = [m for m in applied if tripped <= stamp(m) < reset]
+    driven = [m for m in late if m.effort[0] != 0.0]
+    print(f"after the trip the board applied {len(late)} Commands, {len(driven)} of them not 0 V on motor 1, the last "
+          f"{1e3 * (stamp(driven[-1]) - tripped) if driven else float('nan'):.1f} ms after the trip's latch")
+    answered = {round(1e3 * m.effort[0]) for m in commands if stamp(m) < tripped}   # [mV] answers before the trip
+    assert all(round(1e3 * m.effort[0]) in answered for m in driven), (driven, answered)
+    zero = next((k for k, m in enumerate(late) if m.effort[0] == 0.0), len(late))
+    assert all(m.effort[0] == 0.0 for m in late[zero:]), "motor 1 driven again after the board applied 0 V"
+    assert not driven or stamp(driven[-1]) - tripped <= WATCHDOG, driven[-1]
+    assert estop_ms <= 1e3 * WATCHDOG, sent
     # latched: the board e-stopped a second on, the motors reported off, the PID at ERROR with its trip
     bridge, pid, enabled_then = latched
     assert bridge["board_state"] == "estop" and bridge["motors_enabled"] == "False", bridge

@@ -1,5 +1,6 @@
 """The plant node in this process, over real DDS, on the wall clock: it paces simulated time at ``real_time_factor``,
-drops a non-finite motor command without applying it, and offers its own topics and services under its name.
+drops a non-finite motor command without applying it, and offers its own topics and services under its name; on the
+lockstep clock, started paused, it holds its first tick until resumed.
 """
 from __future__ import annotations
 
@@ -11,12 +12,14 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from hexa_msgs_py import names, qos
 from hexa_msgs_py.convert import stamp_to_ns
 from hexa_sim.plant_node import PlantNode
+from hexa_sim.plant_params import PlantParams
 
 pytestmark = pytest.mark.slow
 
@@ -144,3 +147,29 @@ def test_own_names():
     for name in ("/joint_states", "/hexa_plant", "/hexa_plant/", "hexa_plant/reset", "/motor_1_pid/state"):
         with pytest.raises(ValueError, match="is not a name of the plant, the bridge or the F/T driver"):
             names.own(name)
+
+
+def test_a_paused_lockstep_plant_publishes_no_tick_until_resumed_and_a_wall_plant_refuses_paused():
+    """Started paused, the lockstep plant publishes nothing (0.5 s); set false live, it publishes tick 0 (stamp 0).
+    On the wall clock, paused is refused at the start and live, saying why.
+    """
+    plant = PlantInProcess("-p", "clock:=lockstep", "-p", "paused:=true")
+    got = plant.subscribe(JointState, names.JOINT_STATES, qos.STATE_QOS)
+    try:
+        plant.spin(0.5)
+        held = list(got)
+        resumed = plant.node.set_parameters([Parameter("paused", value=False)])[0]
+        plant.spin(0.5)
+    finally:
+        plant.close()
+    assert held == [] and resumed.successful, resumed.reason
+    assert got and {stamp_to_ns(m.header.stamp) for _, m in got} == {0}   # tick 0, resent while unanswered
+    with pytest.raises(ValueError, match="paused needs clock: lockstep"):
+        PlantParams(paused=True).check_clock(lockstep=False)
+    wall = PlantInProcess()
+    try:
+        refused = wall.node.set_parameters([Parameter("paused", value=True)])[0]
+        paused = wall.node.get_parameter("paused").value
+    finally:
+        wall.close()
+    assert not refused.successful and "paused needs clock: lockstep" in refused.reason and paused is False

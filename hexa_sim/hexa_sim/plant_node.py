@@ -12,7 +12,9 @@ wrench, all stamped k / publish_rate_hz) and steps to tick k+1 with the six comm
 all have arrived and no sooner than ``real_time_factor`` allows (0: as fast as the graph answers). It never steps
 on a stale command: a tick unanswered for ``lockstep_timeout`` of wall time is reported on /diagnostics, naming
 the motors and the nodes that did not answer, and the plant keeps waiting (re-sending the tick every
-RESEND_PERIOD, for nodes that were not yet discovered).
+RESEND_PERIOD, for nodes that were not yet discovered). While ``paused`` (live) the simulated time holds; paused
+from the start, the plant publishes no tick until it is set false, so that a recorder can subscribe first (as Gazebo
+starts paused): hexa_control's contact graph records its bag so.
 
 The pybullet backend also publishes ground truth for evaluation (names.TRUE_PLATE_POSE, TRUE_CONTACT_FORCE) and
 offers the services names.ZERO_FT_SERVICE (tare) and RESET_SERVICE (home, at rest). If the simulated mechanism
@@ -70,7 +72,8 @@ class PlantNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("hexa_plant", **kwargs)
         self.lockstep = declare_clock(self, sim_time=False)   # the plant is the clock
-        self._binding = declare(self, PlantParams)  # input_timeout and lockstep_timeout change live
+        # input_timeout, lockstep_timeout and paused change live
+        self._binding = declare(self, PlantParams, check=self._refused)
         p = self.params
         p.check_clock(self.lockstep)
         self._steps_per_tick = p.steps_per_tick
@@ -116,10 +119,18 @@ class PlantNode(Node):
             self._barrier = CommandBarrier(names.JOINT_NAMES)
             self._tick_messages: list = []
             self._fault = ""
-            self._publish_tick()
+            self._started = False   # tick 0 published (held while ``paused``)
             self.create_timer(self._period / 4 if self._period else 0.05, self._lockstep_timer)
         else:
             self.create_timer(self._period / 4, self._pace)
+
+    def _refused(self, new: PlantParams) -> str | None:
+        """Why a live change to ``new`` is refused (a pacing parameter this clock has not), or None."""
+        try:
+            new.check_clock(self.lockstep)
+        except ValueError as err:
+            return str(err)
+        return None
 
     # --- clock wall ---------------------------------------------------------------------------------------
     def _pace(self) -> None:
@@ -146,7 +157,8 @@ class PlantNode(Node):
         if not self.commands.owned(i):
             voltage = 0.0   # a command conflict: every motor at 0 V (the lockstep ticks go on with 0 V)
         if self.lockstep:
-            if self._barrier.put(i, stamp_to_ns(msg.header.stamp), voltage) and self._period == 0.0:
+            if self._barrier.put(i, stamp_to_ns(msg.header.stamp), voltage) and self._period == 0.0 \
+                    and not self.params.paused:
                 self._advance()
             return
         self._voltage[i] = voltage
@@ -167,6 +179,13 @@ class PlantNode(Node):
 
     # --- clock lockstep -----------------------------------------------------------------------------------
     def _lockstep_timer(self) -> None:
+        if self.params.paused:   # the wait for an answer counts from the resumption; nothing is resent meanwhile
+            self._barrier.opened = self._barrier.sent = time.monotonic()
+            return
+        if not self._started:
+            self._started = True
+            self._publish_tick()
+            return
         now = time.monotonic()
         if self._barrier.complete and (self._period == 0.0 or now >= self._deadline):
             self._advance()

@@ -29,6 +29,8 @@ class PlantParams:
                                   low=0.001, high=10.0)
     real_time_factor: float = spec(1.0, "simulated seconds per wall second (lockstep: at most; 0 = as fast as the "
                                         "graph answers)", low=0.0, high=100.0, read_only=True)
+    paused: bool = spec(False, "clock lockstep: hold the simulated time (from the start, no tick published, until "
+                               "set false: a recorder can subscribe first)")
     lockstep_timeout: float = spec(3.0, "clock lockstep: a tick unanswered this long [s, wall] is reported as a "
                                         "fault", low=0.1, high=600.0)
     publish_clock: bool = spec(False, "publish /clock and stamp messages with simulated time", read_only=True)
@@ -117,6 +119,8 @@ class PlantParams:
         """The pacing parameters that need simulated time (checked by the node, which knows the clock mode)."""
         if lockstep:
             return
+        if self.paused:
+            raise ValueError("paused needs clock: lockstep (on the wall clock the world pauses only by a stall)")
         if self.real_time_factor == 0.0:
             raise ValueError("real_time_factor 0 (as fast as possible) needs clock: lockstep")
         if self.real_time_factor != 1.0 and not self.publish_clock:

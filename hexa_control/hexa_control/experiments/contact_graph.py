@@ -28,7 +28,7 @@ from geometry_msgs.msg import PoseStamped
 from hexa_cli.bag import BagRecorder
 from hexa_cli.graph import Graph
 from hexa_cli.launch import Launcher
-from hexa_cli.probe import Probe, call_trigger
+from hexa_cli.probe import Probe, call_trigger, set_parameter
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names
 from hexa_sim.plant_params import PlantParams
@@ -177,6 +177,19 @@ def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> f
     return origin
 
 
+def _start_recorded(probe: Probe, recorder: BagRecorder, timeout: float) -> None:
+    """Resume the paused lockstep plant once ``recorder`` subscribes to every one of BAG_TOPICS (matched to its
+    publisher); RuntimeError naming those it did not within ``timeout`` [s].
+    """
+    if not recorder.wait_for_topics(BAG_TOPICS, timeout):
+        missing = sorted(set(BAG_TOPICS) - set(recorder.counts))
+        raise RuntimeError(f"the recorder did not subscribe to all of {', '.join(BAG_TOPICS)} within {timeout} s "
+                           f"(not to: {', '.join(missing) or 'none; some not yet matched to their publisher'})")
+    result = set_parameter(probe, "/hexa_plant", "paused", False)
+    if not result.successful:
+        raise RuntimeError(f"the plant did not resume: {result.reason}")
+
+
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,
                       setup: ContactConfig | None = None, timeout: float = 120.0, echo=print,
                       node_log=lambda line: None, force_desired: float = 0.0, target: str = "sim",
@@ -204,13 +217,16 @@ def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = N
                 graph, tare_at = stack.enter_context(_hardware(Path(tmp), setup, params, baud, node_log, faults, ft))
                 echo(f"launching the hw graph on the emulated robot (hardware in the loop, {baud} baud, the F/T "
                      f"sensor over {ft}; {setup.environment.kind} obstacle, z force-controlled) ...")
-            else:
+            else:   # the plant starts paused: the recorder subscribes first (else it misses the first trial's start)
+                params["hexa_plant"] = params.get("hexa_plant", {}) | {"paused": True}
                 graph, tare_at = experiment_graph(Path(tmp), params), None
                 echo("launching the lockstep sim graph with the hybrid supervisor (flat obstacle, z force-controlled) "
                      "...")
             with Launcher(graph, echo=node_log), BagRecorder(bag, BAG_TOPICS) as recorder:
                 if tare_at is not None:
                     _tare_before_trials(probe, tare_at, timeout, echo)
+                else:
+                    _start_recorded(probe, recorder, timeout)
                 while len(logs()) < trials:
                     done, deadline = len(logs()), time.monotonic() + timeout
                     while len(logs()) == done:

@@ -25,13 +25,20 @@ TOPICS = (names.FT_WRENCH, names.PLATE_POSE, names.POSE_DESIRED, names.POSE_REFE
 
 def bag_trial(series: dict, start: float, end: float, damping: float, stiffness: float) -> TrialRun:
     """The trial stamped [start, end) [s] from a bag's ``series`` (bag_report.BagRun.series): the ticks every topic
-    of TOPICS has a message for.
+    of TOPICS has a message for. RuntimeError when some tick of the trial is missing from one of them (a trial judged
+    on part of its trace is no figure of it).
     """
-    stamps = None
+    stamps, counts = None, {}
     for topic in TOPICS:
         t = np.round(series[topic][0] * 1e9).astype(np.int64)
         stamps = t if stamps is None else np.intersect1d(stamps, t)
+        counts[topic] = int(np.count_nonzero((t * 1e-9 >= start - 1e-12) & (t * 1e-9 < end - 1e-12)))
+    period = int(np.median(np.diff(stamps)))   # [ns] the plant's tick
     stamps = stamps[(stamps * 1e-9 >= start - 1e-12) & (stamps * 1e-9 < end - 1e-12)]
+    ticks = len(range(-(-round(start * 1e9) // period) * period, round(end * 1e9), period))
+    if len(stamps) != ticks:
+        raise RuntimeError(f"the bag holds {len(stamps)} of the {ticks} ticks of the trial [{start:.3f}, {end:.3f}) s "
+                           f"on all of its topics (each: {counts})")
 
     def at(topic: str) -> np.ndarray:
         t, values = series[topic]
