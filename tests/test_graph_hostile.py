@@ -385,9 +385,11 @@ def test_a_second_command_publisher_latches_zero_volts(tmp_path, target):
         every = lambda: all(any(m.effort[k] != 0.0 for _, m in observer.take(voltage)[-40:])  # noqa: E731
                             for k in range(names.N_MOTORS))
         assert wait_until(every, 60.0) is not None, "\n".join(launcher.lines[-30:])
+        # from 0 s: the conflict latches when the plant or bridge discovers the intruder's publisher, which can be
+        # before its first message (a clean run received /motors_enabled false 2 ms before the first was sent)
+        t0 = time.monotonic()
         intruder = observer.node.create_publisher(JointState, names.motor_command(3), qos.COMMAND_QOS)
         msg = JointState(name=["motor_3"], effort=[12.0])
-        t0 = time.monotonic()
         while time.monotonic() - t0 < 1.0:
             msg.header.stamp = seconds_to_stamp(time.time())
             intruder.publish(msg)
@@ -417,7 +419,7 @@ def test_a_second_command_publisher_latches_zero_volts(tmp_path, target):
     assert not refused.success and "still more than one publisher" in refused.message, refused.message
     assert released.success, released.message
     assert again is not None, "the PIDs drive the motors again after the release"
-    # false from the conflict (the intruder's first message, at 0 s) to the release, true after it (what came before
+    # false from the conflict (the intruder's publisher created, at 0 s) to the release, true after it (what came before
     # is the bridge's start: connected, false; the board enabled, true)
     print(f"/motors_enabled [s from the intrusion]: {[(round(t, 3), v) for t, v in enabled]}, released at "
           f"{releasing:.3f} s")
