@@ -1,8 +1,9 @@
-"""The claims the docs make and the tests that assert them (issue 30): a test carries
-``@pytest.mark.claim(doc, quote, bound)``: ``quote`` is the figure or behaviour as ``doc`` states it (the test
-``tests/test_claims.py`` checks that the doc still says it, whitespace aside), ``bound`` what the test asserts.
-docs/testing.md's table "Claims and their tests" is generated from the markers (``make docs``, or
-``python tests/claims.py docs/testing.md``) and checked against them, so it cannot drift.
+"""The claims the docs make, and what checks each (issue 30): ``tests/claims.yaml`` lists every figure or behaviour
+README.md and docs/*.md state as holding, as the doc words it (``quote``), with either the test that asserts it
+(``test``, a pytest node id, and ``bound``, what it asserts) or the command that measures it (``command``: measured,
+not tested). ``tests/test_claims.py`` fails when a doc no longer says a quote, when a named test does not exist, or
+when docs/testing.md's two generated tables ("Claims and their tests", "Measured, not tested") are not the list's
+(``make docs``, or ``python tests/claims.py docs/testing.md``), so a doc, its test and the tables cannot drift.
 """
 from __future__ import annotations
 
@@ -11,62 +12,62 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["BEGIN", "END", "Claim", "collect", "render", "normalised", "table_in", "write"]
+import yaml
+
+__all__ = ["BEGIN", "END", "MEASURED_BEGIN", "MEASURED_END", "LIST", "Claim", "load", "missing_tests", "render",
+           "render_measured", "normalised", "table_in", "write"]
 
 TESTS = Path(__file__).resolve().parent
-BEGIN, END = "<!-- claims: generated from the tests' claim markers (tests/claims.py) -->", "<!-- claims: end -->"
+LIST = TESTS / "claims.yaml"
+BEGIN, END = "<!-- claims: generated from tests/claims.yaml (tests/claims.py) -->", "<!-- claims: end -->"
+MEASURED_BEGIN = "<!-- measured claims: generated from tests/claims.yaml (tests/claims.py) -->"
+MEASURED_END = "<!-- measured claims: end -->"
+_TESTED, _MEASURED = {"doc", "quote", "test", "bound"}, {"doc", "quote", "command"}
 
 
 @dataclass(frozen=True)
 class Claim:
-    doc: str     # the doc that states it, from the repository's root
-    quote: str   # what it states, as written there
-    bound: str   # what the test asserts
-    test: str    # tests/<file>::<test>
+    doc: str            # the doc that states it, from the repository's root
+    quote: str          # what it states, as written there (whitespace aside)
+    test: str = ""      # tests/<file>::<test> (or ::<Class>::<test>) that asserts it; empty: measured, not tested
+    bound: str = ""     # what the test asserts
+    command: str = ""   # what measures it, when no test asserts it
 
 
-def _is_claim(node: ast.expr) -> bool:
-    return (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "claim"
-            and isinstance(node.func.value, ast.Attribute) and node.func.value.attr == "mark")
-
-
-def _claims_of(path: Path) -> list[Claim]:
-    """The claim markers decorating the test functions (and methods: ``Class::test``) of one file; ValueError for a
-    claim marker anywhere else (``pytestmark``, ``pytest.param``), which the table would miss, or with arguments
-    that are not three literal strings.
+def load(path: Path = LIST) -> list[Claim]:
+    """The list's claims in its order; ValueError for an entry that is neither {doc, quote, test, bound} nor {doc,
+    quote, command} of non-empty strings, or that repeats a quote of its doc.
     """
-    tree = ast.parse(path.read_text(), str(path))
-    claims: list[Claim] = []
-
-    def visit(node: ast.AST, prefix: str) -> None:
-        for child in ast.iter_child_nodes(node):
-            if isinstance(child, ast.ClassDef):
-                visit(child, f"{prefix}{child.name}::")
-            elif isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
-                test = f"tests/{path.name}::{prefix}{child.name}"
-                for decorator in child.decorator_list:
-                    if _is_claim(decorator):
-                        try:
-                            args = [ast.literal_eval(a) for a in decorator.args]
-                        except ValueError as err:
-                            raise ValueError(f"{test}: claim(doc, quote, bound) takes literal strings "
-                                             f"({err})") from None
-                        if len(args) != 3 or decorator.keywords or not all(isinstance(a, str) and a for a in args):
-                            raise ValueError(f"{test}: claim(doc, quote, bound) takes three non-empty strings")
-                        claims.append(Claim(*args, test=test))
-
-    visit(tree, "")
-    used = sum(1 for node in ast.walk(tree) if _is_claim(node))
-    if used != len(claims):
-        raise ValueError(f"{path.name}: {used - len(claims)} claim marker(s) not on a test function's decorators "
-                         f"(the table takes only those)")
+    claims, seen = [], set()
+    for k, entry in enumerate(yaml.safe_load(path.read_text()) or []):
+        keys = set(entry) if isinstance(entry, dict) else set()
+        if keys not in (_TESTED, _MEASURED) or not all(isinstance(v, str) and v.strip() for v in entry.values()):
+            raise ValueError(f"{path.name}, entry {k + 1}: needs doc, quote and either test and bound or command "
+                             f"(non-empty strings), got {entry!r}")
+        claim = Claim(**entry)
+        if (claim.doc, normalised(claim.quote)) in seen:
+            raise ValueError(f"{path.name}, entry {k + 1}: {claim.doc}'s {claim.quote!r} is listed twice")
+        seen.add((claim.doc, normalised(claim.quote)))
+        claims.append(claim)
     return claims
 
 
-def collect(tests: Path = TESTS) -> list[Claim]:
-    """Every claim marker on a test function of ``tests``/test_*.py, by doc, then test."""
-    claims = [c for path in sorted(tests.glob("test_*.py")) for c in _claims_of(path)]
-    return sorted(claims, key=lambda c: (c.doc, c.test, c.quote))
+def _defined(path: Path) -> set[str]:
+    """The test functions of one file, as node ids (``tests/f.py::test`` and ``tests/f.py::Class::test``)."""
+    names = set()
+    for node in ast.parse(path.read_text(), str(path)).body:
+        functions = ast.FunctionDef | ast.AsyncFunctionDef
+        if isinstance(node, ast.ClassDef):
+            names |= {f"{node.name}::{f.name}" for f in node.body if isinstance(f, functions)}
+        elif isinstance(node, functions):
+            names.add(node.name)
+    return {f"tests/{path.name}::{name}" for name in names}
+
+
+def missing_tests(claims: list[Claim], tests: Path = TESTS) -> list[str]:
+    """The claims' test ids that name no test function of ``tests`` (a renamed or removed test)."""
+    defined = set().union(*(_defined(p) for p in tests.glob("test_*.py")))
+    return sorted({c.test for c in claims if c.test and c.test not in defined})
 
 
 def _cell(text: str) -> str:
@@ -74,10 +75,19 @@ def _cell(text: str) -> str:
 
 
 def render(claims: list[Claim]) -> str:
-    """The markdown table, between BEGIN and END."""
-    rows = [f"| {c.doc} | {_cell(c.quote)} | `{c.test}` | {_cell(c.bound)} |" for c in claims]
+    """The markdown table of the tested claims, by doc, between BEGIN and END."""
+    rows = [f"| {c.doc} | {_cell(c.quote)} | `{c.test}` | {_cell(c.bound)} |"
+            for c in sorted((c for c in claims if c.test), key=lambda c: c.doc)]
     return "\n".join([BEGIN, "", "| doc | claim, as the doc states it | test | what the test asserts |",
                       "| --- | --- | --- | --- |", *rows, "", END])
+
+
+def render_measured(claims: list[Claim]) -> str:
+    """The markdown table of the measured claims, by doc, between MEASURED_BEGIN and MEASURED_END."""
+    rows = [f"| {c.doc} | {_cell(c.quote)} | `{_cell(c.command)}` |"
+            for c in sorted((c for c in claims if not c.test), key=lambda c: c.doc)]
+    return "\n".join([MEASURED_BEGIN, "", "| doc | claim, as the doc states it | measured by |", "| --- | --- | --- |",
+                      *rows, "", MEASURED_END])
 
 
 def normalised(text: str) -> str:
@@ -85,18 +95,19 @@ def normalised(text: str) -> str:
     return " ".join(text.split())
 
 
-def table_in(doc: Path) -> str:
-    """The generated block of ``doc`` (BEGIN to END); ValueError if it has none."""
+def table_in(doc: Path, begin: str = BEGIN, end: str = END) -> str:
+    """The generated block of ``doc`` (``begin`` to ``end``); ValueError if it has none."""
     text = doc.read_text()
-    if BEGIN not in text or END not in text:
-        raise ValueError(f"{doc} has no generated claims table ({BEGIN} ... {END})")
-    return text[text.index(BEGIN):text.index(END) + len(END)]
+    if begin not in text or end not in text:
+        raise ValueError(f"{doc} has no generated claims table ({begin} ... {end})")
+    return text[text.index(begin):text.index(end) + len(end)]
 
 
-def write(doc: Path, tests: Path = TESTS) -> None:
-    """Replace ``doc``'s generated block with the table of the markers."""
-    text = doc.read_text()
-    doc.write_text(text.replace(table_in(doc), render(collect(tests))))
+def write(doc: Path, path: Path = LIST) -> None:
+    """Replace ``doc``'s two generated blocks with the tables of the list."""
+    claims = load(path)
+    doc.write_text(doc.read_text().replace(table_in(doc), render(claims)))
+    doc.write_text(doc.read_text().replace(table_in(doc, MEASURED_BEGIN, MEASURED_END), render_measured(claims)))
 
 
 if __name__ == "__main__":

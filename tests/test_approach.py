@@ -180,9 +180,6 @@ def test_a_live_f_d_guards_the_axes_it_names():
     assert core.approach.direction[2] == 1.0
 
 
-@pytest.mark.claim("docs/control.md", "learnt where the reference was at the touch: the next trial's creep is "
-                   "planned in that reference",
-                   "the learnt surface is the held reference at the touch, to 1e-12 m, 1.5 mm above where x_c met it")
 def test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it():
     """Under the motor force path another loop holds the axis's reference (``hold``). The plate here leads that
     reference by 1.5 mm (it falls through the gearboxes' play ahead of it: docs/control.md, the force path's

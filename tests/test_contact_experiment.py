@@ -31,9 +31,6 @@ PAPER_LAW = {"peak": 15.78, "final": 0.369, "light_from": 34, "damping": 177.8, 
 NORMALISED = {"first": 5, "final": 0.027, "paper_law_then": 9.11}
 
 
-@pytest.mark.claim("docs/control.md",
-                   "| simulation (1) | paper's gains | 40 | 0.178 | 0.066 | 15.8 N | **0.369 N** (3.2 N)",
-                   "first peak 15.78 N +-5 %, final 0.369 N +-10 %, <= 1.43 N from iteration 34, B_d and K_d +-10 %")
 def test_paper_law_from_the_simulation_set_reaches_the_papers_final_force(paper_law):
     """The paper's Fig. 22 and Table 4's simulation row: the first trial presses ~15 N, 40 iterations learn."""
     logs = paper_law.logs
@@ -52,8 +49,6 @@ def test_paper_law_from_the_simulation_set_reaches_the_papers_final_force(paper_
     assert 10.0 <= logs[0].peak_force[2] <= 20.0 and finals[-1] <= 1.43 and max(check) < 2.0
 
 
-@pytest.mark.claim("docs/control.md", "the normalised law gets below 0.5 N at iteration 5 (goal: within 15)",
-                   "first final <= 0.5 N at iteration 5 exactly; 0.027 N +-10 % at iteration 15")
 def test_normalised_law_touches_lightly_within_15_iterations(paper_law):
     """Beyond the paper: <= 0.5 N within 15 iterations, where the paper's law on the same plant is still far."""
     logs = run_ilc(1.0, IlcParams(law="normalised"), 15, keep=(), kinematics=KIN).logs

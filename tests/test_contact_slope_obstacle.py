@@ -20,8 +20,6 @@ pytestmark = pytest.mark.slow
 KIN = HexaKinematics()
 
 
-@pytest.mark.claim("docs/control.md", "20000 N/m 4 mm below: 17.1 N",
-                   "first peak 17.10 N +-10 %; finals of iterations 1-4 +-10 %; <= 0.5 N first at iteration 5")
 def test_learning_on_an_obstacle_it_is_not_told_of():
     """A four times stiffer obstacle, 2 mm lower than the default, 10 iterations of the normalised law. Measured
     (2026-12-24): first peak 17.10 N; finals 9.53, 5.51, 2.02, 1.22 N, then 0.016 N at iteration 5 and 0.006-0.61 N
@@ -47,8 +45,6 @@ def test_learning_on_an_obstacle_it_is_not_told_of():
 SLOPE_FIGURES = {"max_force": 2.52, "max_torque": 0.0542, "contact_share": 0.880, "rms_x": 0.49e-3, "rms_y": 0.21e-3}
 
 
-@pytest.mark.claim("docs/control.md", "bounds the run at 220 N s/m, 45 N/m: 2.52 N, 0.054 N m, 88 %, 0.49 / 0.21 mm",
-                   "max |F|, max |T|, RMS x, y within 10 %, contact within 3 %, z drop within 5 %")
 def test_slope_is_followed_in_light_contact():
     """Fig. 25: the plate slides 30 mm on a 0.1 rad slope of unknown pose in contact, forces of a few N."""
     run = run_slope(220.0, 45.0, force_desired=0.5, kinematics=KIN)

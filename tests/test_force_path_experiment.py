@@ -14,9 +14,6 @@ from hexa_control.experiments.touch_task import TouchTask, below_tool, run_touch
 pytestmark = pytest.mark.slow
 
 
-@pytest.mark.claim("docs/control.md", "| flat 50 000 N/m | 3 mm | 0.75 | 0.279 | 1.00 | 0 | 4 | 0.51 |",
-                   "iteration 15 meets all four goals; final within 0.1 N of f_d on >= 10 of iterations 5-15; all "
-                   "goals on >= 4 of them; rest <= 0.6 mm")
 def test_the_force_loop_holds_a_light_touch_on_a_stiff_surface():
     """50 000 N/m, 3 mm below the resting tool, f_d = 0.3 N, 15 iterations. Measured (2026-12-24, the surface learnt
     in the reference's coordinates): iteration 15 meets all four goals (peak 0.75 N, final 0.279 N, contact 100 %,
@@ -41,9 +38,6 @@ def test_the_force_loop_holds_a_light_touch_on_a_stiff_surface():
     assert max(r.rest_error for r in result.records[1:]) <= 0.6e-3
 
 
-@pytest.mark.claim("docs/control.md", "while sliding max |F| 1.29 N, max |T| 0.028 N m, in contact 98 %",
-                   "max |F|, |T| within 10 % of 1.286 N, 0.0282 N m, contact within 2 % of 98.1 %; the paper's "
-                   "1.785 N, 0.0512 N m and 97 % met")
 def test_the_slope_of_fig_25_with_the_force_loop():
     """Fig. 25's slope, z held by the force loop after a guarded touch (f_d = 0.5 N, the slope study's). Measured
     (2026-12-24): while sliding max |F| 1.29 N, max |T| 0.028 N m, in contact 98 % (paper: 1.785 N, 0.0512 N m).

@@ -29,9 +29,6 @@ MESSAGE_DATA, FETCH_ASSET_RESPONSE = 0x01, 0x04   # server binary opcodes of the
 RATE_HZ, WINDOW_S = 100.0, 3.0   # the node's forwarding rate; how long the client receives
 
 
-@pytest.mark.claim("docs/panel.md", "the node takes the newest serialised message of each topic at its update rate",
-                   "/tf forwarded at >= 70 % of rate_hz (100 Hz) from the first received; /joint_states decode to "
-                   "what rclpy received")
 def test_foxglove_sees_the_graph(tmp_path):
     port = free_port()
     graph = sim_graph(tmp_path, foxglove=True, hexa_foxglove={"port": port, "rate_hz": RATE_HZ},

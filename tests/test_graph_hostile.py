@@ -243,9 +243,6 @@ def assert_nothing_taken(out: dict) -> None:
     assert out["valid"].successful and out["kp_after"] == out["kp"], (out["valid"].reason, out["kp_after"], out["kp"])
 
 
-@pytest.mark.claim("docs/graph.md",
-                   "every node drops on each fuzzed input between half of what came on it and all of it",
-                   "0.5 x sent <= dropped <= sent per node and input; the true plate within the hold band; settled")
 def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
     graph = sim_graph(tmp_path, backend="pybullet", clock="wall", hexa_trajectory={"start_delay": 60.0})
     # settled: within 0.1 mm over a second, waited for up to 60 s (a slow CI host's hold did not get there in 30 s,
@@ -268,8 +265,6 @@ def test_hostile_messages_and_parameters_on_the_sim_graph(tmp_path):
     assert out["settled"], "the plate's true pose never held within 0.1 mm over a second before the fuzzing"
 
 
-@pytest.mark.claim("docs/graph.md", "judged against the quiet window's plus twice the hold's band",
-                   "the encoders' FK drift under the fuzzing <= the quiet window's + two counts on every arm")
 def test_hostile_messages_and_parameters_on_the_hw_graph(tmp_path):
     """The same on the hw graph, the bridge on the board emulator (its motor models): the plate pose is the
     encoders' FK there.

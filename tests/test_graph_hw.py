@@ -203,7 +203,9 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         emulator.signal(signal.SIGUSR2)
         assert wait_until(lambda: any("board rebooted" in line for line in launcher.lines), 5.0)
         assert wait_until(lambda: (v := bridge_values(probe)) and int(v[-1].get("reboots", 0)) == 1
-                          and v[-1].get("board_state") == "enabled", 5.0), bridge_values(probe)[-1:]
+                          and v[-1].get("board_state") == "enabled", 5.0), \
+            [{k: v.get(k) for k in ("reboots", "board_state", "reconnects", "message")}
+             for v in bridge_values(probe)[-5:]]
         probe.clear()
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within input_timeout
@@ -248,9 +250,6 @@ def test_mismatched_firmware_is_refused_with_both_schemas(tmp_path, probe, emula
     assert probe.take(names.JOINT_STATES) == []
 
 
-@pytest.mark.claim("docs/hardware.md", "FeedbackFt at 100 Hz beside the 200 Hz Feedback at 115200 baud",
-                   "readings at a subscriber >= 90 % of the board's latches over their span; stamps on the 10 ms grid; "
-                   "the tare to within 0.1 N")
 def test_the_ft_sensor_through_the_board(tmp_path, emulators):
     """Hardware in the loop (``hexa_board_emulator --plant pybullet``) with a DAQ wired to the board (``ft:=board``):
     the hw graph publishes /ft_sensor/wrench from the board's FeedbackFt frames at 100 Hz on the board's latches

@@ -107,8 +107,6 @@ def runner_trace(graph, seconds: float = RUN) -> dict[str, dict[int, np.ndarray]
 
 
 @pytest.mark.lockstep
-@pytest.mark.claim("docs/simulation.md", "give bit-identical `/joint_states`, applied voltages, x_c and x_r over "
-                   "12 s of the helix and of a touch", "array equality, every stamp, processes and composed")
 @pytest.mark.parametrize("task", ["helix", "contact"])
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
 def test_lockstep_graph_equals_the_in_process_runner(tmp_path, composed, task):

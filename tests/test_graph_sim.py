@@ -141,9 +141,6 @@ def motor_error(observer, k: int, t_from: float, t_to: float) -> float:
     return float(np.sqrt(np.mean((resample(tm[m], tr, ref[:, k:k + 1])[:, 0] - meas[m, k]) ** 2)))
 
 
-@pytest.mark.claim("docs/testing.md", "killing a PID process makes the plant apply 0 V to that motor within the "
-                   "command timeout plus 20 ms of its simulated time",
-                   "the ticks driven after the SIGKILL <= (timeout + 20 ms) x 200 Hz; 0 V kept 0.5 s")
 def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     timeout = 0.1
     graph = sim_graph(tmp_path, hexa_plant={"input_timeout": timeout})

@@ -51,8 +51,6 @@ def loaded() -> dict[str, subprocess.CompletedProcess]:
 
 
 @pytest.mark.parametrize("module, kind", CASES)
-@pytest.mark.claim("README.md", "The control core and the nodes import neither `hexa_sim`, matplotlib nor `hexa_cli`",
-                   "each core and node module, imported alone, loads no hexa_sim, matplotlib or hexa_cli module")
 def test_import_rules(loaded, module, kind):
     run = loaded[module]
     assert run.returncode == 0, run.stderr[-2000:]

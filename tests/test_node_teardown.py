@@ -8,8 +8,6 @@ import subprocess
 import sys
 import time
 
-import pytest
-
 from hexa_msgs_py.node import TEARDOWN_EXIT, TEARDOWN_STALL
 
 SCRIPT = """
@@ -37,8 +35,6 @@ def run(sleep: float) -> tuple[subprocess.CompletedProcess, float]:
     return done, time.monotonic() - start
 
 
-@pytest.mark.claim("docs/graph.md", "**Teardown** of a node is bounded",
-                   "a teardown that hangs ends the process at the limit with status 1 and the stack dump")
 def test_a_teardown_that_hangs_dumps_where_and_ends_the_process_at_the_limit():
     done, took = run(60.0)
     assert done.returncode == TEARDOWN_EXIT, (done.returncode, done.stderr)

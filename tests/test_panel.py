@@ -134,10 +134,6 @@ def reply_after(page, click) -> str:
     return page.get_by_test_id("message").inner_text()
 
 
-@pytest.mark.claim("docs/panel.md",
-                   "SET ZERO POINT, start learning, run the touch, stop learning (an iteration row appears)",
-                   "the tare's removed offset is the reading before it; 0 within 0.05 N after; the row is the "
-                   "published iteration to 3 decimals")
 def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
     """Headless Chromium (Debian's, through playwright) on the panel of the running sim graph (PyBullet: its F/T
     sensor reads the tool's weight, which the tare removes; the trajectory holds home until the page runs the
@@ -162,6 +158,12 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
                     break
             else:
                 pytest.fail(f"the arms did not rest for 1 s within 10 s of samples (spans [rad]: {spans})")
+            # the plots of the held pose are drawn: a finite y range around the values shown (flat signals, no x_d
+            # yet: a NaN for it made the range NaN and the plate's plot empty, report/panel_touch.png)
+            out["rest_values"] = {"joints": numbers(page, "joint-angles"), "pose": numbers(page, "plate-pose")[:3]}
+            out["scales"] = page.evaluate("() => Object.fromEntries(['joints', 'pose'].map((k) => [k, "
+                                          "[plots[k].chart.scales.y.min, plots[k].chart.scales.y.max, "
+                                          "plots[k].data[0].length]]))")
             out["before_tare"] = sample(page, "ft-wrench", 1.0)
             out["tare"] = reply_after(page, page.get_by_test_id("btn-zero-ft").click)
             time.sleep(0.5)
@@ -215,6 +217,10 @@ def test_the_panel_in_a_browser_on_the_sim_graph(tmp_path):
           f"{out['after_tare'][:, :3].mean(axis=0).round(4)} N; kp {out['kp']} read back {out['kp_read']}; refused: "
           f"{out['refused']!r}; touch depth {depth * 1e3:.2f} mm; {out['rows']} iteration row(s)")
     assert not out["ids"], f"test ids missing or repeated: {out['ids']}"
+    for plot, (low, high, samples) in out["scales"].items():
+        shown = out["rest_values"][plot]
+        assert samples > 0 and low is not None and high is not None and low < shown.min() and shown.max() < high, \
+            (plot, out["scales"][plot], shown)
     # SET ZERO POINT: the tool's weight before, ~0 after (mean over 1 s, each force axis within 0.05 N); the reply
     # is the plant's, forwarded by the supervisor, with the offset it removed: the reading before it, within the
     # noise of the page's 1 s (20 updates of 0.15 N 1-sigma on z: 0.034 N) and of the tare's own 0.5 s (0.015 N)

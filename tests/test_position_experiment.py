@@ -39,9 +39,6 @@ UNLOADED_FIT = [(0.0342, 0.0332), (0.0323, 0.0314), (0.0354, 0.0344), (0.0269, 0
                 (0.0365, 0.0360)]
 
 
-@pytest.mark.claim("docs/control.md", "bounds each motor's ratio within 25 % of what the tuning from Table 1's models "
-                   "measures, 9.2-45x", "MSE ratio and corrections per motor within 25 %, double-loop MSE within 10 %, "
-                   ">= 4x")
 def test_double_loop_beats_the_normal_pid_by_4x_in_mse_on_every_motor(runs):
     ratio = runs["settle_stop"].table().mse / runs["double_loop"].table().mse
     # the ratio moves a lot with small changes (the second loop's corrections are count-quantised): 25 % per motor
@@ -52,8 +49,6 @@ def test_double_loop_beats_the_normal_pid_by_4x_in_mse_on_every_motor(runs):
     assert all(c == 0 for c in runs["settle_stop"].corrections)
 
 
-@pytest.mark.claim("docs/control.md", "at 1.3-1.5x the RMS a perfect loop shows through the encoder",
-                   "continuous RMS over the encoder floor per motor within 5 % of 1.31-1.53; below double_loop's MSE")
 def test_the_always_on_pid_is_best_and_near_the_encoder_floor(runs):
     cont, dbl = runs["continuous"].table(), runs["double_loop"].table()
     assert np.all(cont.mse < dbl.mse)
@@ -79,9 +74,6 @@ def test_error_table_normalises_by_the_desired_range():
     np.testing.assert_allclose(table.nrmse, 0.5 / np.degrees(1.0))
 
 
-@pytest.mark.claim("docs/control.md", "| 1 | 34.92 / 37.69 | 36.11 / 38.94 / 0.072 | +3.4 % / +3.3 % |",
-                   "the unloaded fit of a and c per motor within 0.5 points of the measured +2.6 ... +3.7 %, and "
-                   "within 5 % (the goal)")
 def test_the_position_command_identifies_tunes_and_tracks(hexa, tmp_path):
     """``hexa experiment position --modes continuous``: the study from the command line. Its Table 1 CSV carries the
     unloaded sweep's fit of each motor within 5 % of the plant's truth in a and c (eq. (24)), its Table 3 CSV the

@@ -77,8 +77,6 @@ def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
 @pytest.mark.slow
 @pytest.mark.graph
 @pytest.mark.lockstep
-@pytest.mark.claim("docs/control.md", "its records equal the in-process ones (`tests/test_touch_task.py`)",
-                   "the records of 2 iterations through the lockstep graph equal run_touch's, every field")
 def test_the_touch_through_the_graph_is_the_in_process_touch(capsys):
     assert hexa_main(["experiment", "touch", "--iterations", "2", "--graph"]) == 0
     out = capsys.readouterr().out

@@ -15,6 +15,7 @@ learning trial scheduled on every touch), launched and recorded in a rosbag2 bag
 from __future__ import annotations
 
 import contextlib
+import math
 import tempfile
 import time
 from dataclasses import replace
@@ -54,7 +55,9 @@ TARGETS = ("sim", "hw")
 # 2.2 s after it in 2 starts of 5 (a start-up stall delays the supervisor's first x_r): with 3 s here, and the tare
 # 1 s before the first trial, those two found no rest to tare at.
 HW_START_DELAY = 5.0
-HW_TARE = 1.0          # [s] before the first trial starts: the tare, at rest
+# [s] before the first trial starts: the tare, at rest, from then on (after the slowest lift measured, 2.2 s after the
+# trajectory's start; with 1 s, a loaded clean clone's noisy-link run found no 0.3 s at rest in the 0.9 s left)
+HW_TARE = 2.0
 # At rest for the tare: x_c within AT_REST_DISTANCE of x_d, and moving less than AT_REST_MOTION, over AT_REST_TIME.
 # Unpowered before the graph runs, the hw robot's arms sink and the plate rests on the contact experiment's obstacle,
 # x_c 1.3 mm below x_d; the PIDs lift it about 0.4 s after the first x_d, to 0.3 mm above it. A start-up stall
@@ -127,9 +130,12 @@ def tare_at_rest(probe: Probe, not_before: float, latest: float) -> str:
         raise RuntimeError(f"too late to tare at rest: {time.time() - latest:.2f} s past the last moment (the "
                            f"trajectory's start was known too late)")
     time.sleep(max(0.0, not_before - time.time()))
-    while not _at_rest(probe):
+    while not (rest := _rest(probe))[0]:
         if time.time() > latest:   # a tare now would take the plate's contact, or its motion, as the zero
-            raise RuntimeError("the plate did not come to rest at its reference before the first trial: not tared")
+            raise RuntimeError(f"the plate did not come to rest at its reference before the first trial: not tared "
+                               f"(its last {AT_REST_TIME} s: x_c up to {1e3 * rest[1]:.2f} mm from x_d, moving "
+                               f"{1e3 * rest[2]:.3f} mm; at rest is within {1e3 * AT_REST_DISTANCE} mm and "
+                               f"{1e3 * AT_REST_MOTION} mm)")
         time.sleep(0.02)
     answer = call_trigger(probe, "/hexa_supervisor/zero_ft_sensor")
     if not answer.success:
@@ -137,16 +143,21 @@ def tare_at_rest(probe: Probe, not_before: float, latest: float) -> str:
     return answer.message
 
 
-def _at_rest(probe: Probe) -> bool:
-    """x_c within AT_REST_DISTANCE of the latest x_d and still over the last AT_REST_TIME (by their stamps)."""
+def _rest(probe: Probe) -> tuple[bool, float, float]:
+    """(at rest, the largest |x_c - x_d| [m], x_c's largest span on an axis [m]) over the last AT_REST_TIME of x_c
+    (by its stamps) against the latest x_d: at rest within AT_REST_DISTANCE and AT_REST_MOTION (NaN: not yet that
+    long a record).
+    """
     current, desired = probe.take(names.PLATE_POSE)[-AT_REST_SAMPLES:], probe.take(names.POSE_DESIRED)
     if not current or not desired:
-        return False
+        return False, math.nan, math.nan
     t, poses = pose_series(current)
     recent = poses[t >= t[-1] - AT_REST_TIME, :3]
     x_d = pose_series(desired[-1:])[1][0, :3]
-    return (t[-1] - t[0] >= AT_REST_TIME and np.linalg.norm(recent - x_d, axis=1).max() < AT_REST_DISTANCE
-            and np.ptp(recent, axis=0).max() < AT_REST_MOTION)
+    distance = float(np.linalg.norm(recent - x_d, axis=1).max())
+    motion = float(np.ptp(recent, axis=0).max())
+    return (t[-1] - t[0] >= AT_REST_TIME and distance < AT_REST_DISTANCE and motion < AT_REST_MOTION, distance,
+            motion)
 
 
 def trajectory_start(probe: Probe, timeout: float) -> float:

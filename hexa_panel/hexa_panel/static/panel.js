@@ -41,12 +41,14 @@ function onState(s) {
     return `${name}: ${level} ${st.message}${extra ? " (" + extra + ")" : ""}`;
   });
   $("state").textContent = lines.join("\n");
-  const nan6 = [NaN, NaN, NaN, NaN, NaN, NaN];
+  // a value not (yet) there is a gap: null, as uPlot takes it; a NaN first in a series made the scale's range NaN,
+  // and the plot empty (report/panel_touch.png: the plate's position before the first x_d)
+  const none6 = [null, null, null, null, null, null];
   if (s.joints) {
-    const ref = s.reference || nan6;
+    const ref = s.reference || none6;
     push(plots.joints, s.time, s.joints.flatMap((v, k) => [v, ref[k]]));
   }
-  if (s.pose) push(plots.pose, s.time, s.pose.slice(0, 3).concat((s.desired || nan6).slice(0, 3)));
+  if (s.pose) push(plots.pose, s.time, s.pose.slice(0, 3).concat((s.desired || none6).slice(0, 3)));
   if (s.wrench) push(plots.wrench, s.time, s.wrench);
   const body = $("iterations").querySelector("tbody");
   if (body.rows.length !== s.iterations.length) {
