@@ -2622,7 +2622,9 @@
   command: hexa experiment ilc --graph sim
 - doc: docs/simulation.md
   quote: A trial missing a tick in the bag is an error naming each topic's count, not a figure from part of it.
-  command: hexa experiment ilc --graph sim
+  test: tests/test_touch_task.py::test_a_trial_missing_a_tick_in_the_bag_is_refused_naming_each_topics_count
+  bound: 'a topic without its first tick: RuntimeError with 99 of the 100 ticks and its count; a complete trial judged on
+    every tick'
 - doc: docs/simulation.md
   quote: 'the touch in processes does so with both cores busy (two `while True: pass` processes), and the bag recorded meanwhile
     holds the same values'

@@ -54,6 +54,22 @@ def test_no_contact_is_no_peak_and_no_share():
 
 
 @pytest.mark.slow
+def test_a_trial_missing_a_tick_in_the_bag_is_refused_naming_each_topics_count():
+    """bag_trial judges a trial only on all its ticks: one topic without its first tick (a recorder that subscribed
+    late) is an error that names the counts; complete, the trial has every tick of [start, end).
+    """
+    from hexa_control.experiments.touch_graph import TOPICS, bag_trial
+
+    t = np.arange(0, 200) / RATE
+    series = {topic: (t, np.zeros((len(t), 3 if "contact_force" in topic else 6))) for topic in TOPICS}
+    assert len(bag_trial(series, 0.25, 0.75, 100.0, 1.0).time) == 100
+    late = TOPICS[-1]
+    series[late] = (t[1:], series[late][1][1:])
+    assert len(bag_trial(series, 0.25, 0.75, 100.0, 1.0).time) == 100   # the trial does not need the first tick
+    with pytest.raises(RuntimeError, match=f"the bag holds 99 of the 100 ticks .*'{late}': 99"):
+        bag_trial(series, 0.0, 0.5, 100.0, 1.0)
+
+
 def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
     out = tmp_path / "touch.json"
     assert hexa_main(["experiment", "touch", "--iterations", "2", "--stiffness", "20000", "--height", "-0.339",

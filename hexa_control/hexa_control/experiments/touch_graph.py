@@ -33,6 +33,8 @@ def bag_trial(series: dict, start: float, end: float, damping: float, stiffness:
         t = np.round(series[topic][0] * 1e9).astype(np.int64)
         stamps = t if stamps is None else np.intersect1d(stamps, t)
         counts[topic] = int(np.count_nonzero((t * 1e-9 >= start - 1e-12) & (t * 1e-9 < end - 1e-12)))
+    if len(stamps) < 2:
+        raise RuntimeError(f"the bag holds {len(stamps)} tick(s) on all of its topics (each: {counts})")
     period = int(np.median(np.diff(stamps)))   # [ns] the plant's tick
     stamps = stamps[(stamps * 1e-9 >= start - 1e-12) & (stamps * 1e-9 < end - 1e-12)]
     ticks = len(range(-(-round(start * 1e9) // period) * period, round(end * 1e9), period))
