@@ -1,10 +1,11 @@
 """Node-cost benchmark (``make bench``): CPU per node of the real-time sim graph and its helix tracking.
 
 The sim graph on the PyBullet plant, clock ``wall`` (as hardware runs), its shipped 200 Hz rates, tracks the
-helix. Over a window of the helix each process's CPU (user + system, /proc) is read; in process mode per node,
-composed for the one container. An outside client (a probe node in this process) takes /plate/pose (FK of the
-encoders) and /plate/pose_desired (x_d); the tracking figure is the RMS of |x_c - x_d| over the same window.
-Run once in each mode, back to back, on the same machine.
+helix. Over a window of the helix each process's CPU (user + system, /proc) is read: each node in a process of its
+own, then the graphs' default (the six PIDs in the container motor_pids, the others a process each), then composed
+(one process). An outside client (a probe node in this process) takes /plate/pose (FK of the encoders) and
+/plate/pose_desired (x_d); the tracking figure is the RMS of |x_c - x_d| over the same window. Run once in each mode,
+back to back, on the same machine.
 
 The floor: rclpy's own cost per message, on a trivial node in a process of its own (the executor our nodes use),
 fed /joint_states-like messages (six joints) at 200 Hz by another process: one that only receives them, one that
@@ -137,7 +138,9 @@ def main() -> None:
     cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
                platform.processor())
     print(f"\n## Node cost, sim graph on PyBullet, clock wall, 200 Hz ({cpu}, {os.cpu_count()} cores)\n")
-    runs = {mode: measure(mode == "composed", args.seconds) for mode in ("processes", "composed")}
+    runs = {"processes, a PID each": measure(False, args.seconds, pid_processes=True),
+            "processes": measure(False, args.seconds),   # the default: the six PIDs in the container motor_pids
+            "composed": measure(True, args.seconds)}
     print("| process | share of one core | per 5 ms cycle |")
     print("| --- | --- | --- |")
     for mode, r in runs.items():

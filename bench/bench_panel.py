@@ -76,7 +76,7 @@ def main() -> None:
     panel_port, foxglove_port, received = free_port(), free_port(), []
     with_panel = measure(False, args.seconds, viewers=watching(panel_port, foxglove_port, received), panel=True,
                          foxglove=True, hexa_panel={"port": panel_port}, hexa_foxglove={"port": foxglove_port})
-    pids = lambda r: sum(v for k, v in r["cpu"].items() if k.endswith("_pid")) / 6   # noqa: E731
+    pids = lambda r: r["cpu"]["motor_pids"] / 6   # noqa: E731 - (the six share the container's process)
     print("| figure | without the panel | with the panel in a browser and a Foxglove client | goal |")
     print("| --- | --- | --- | --- |")
     panel, fox = with_panel["cpu"]["hexa_panel"], with_panel["cpu"]["hexa_foxglove"]

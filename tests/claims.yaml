@@ -87,10 +87,13 @@
   bound: hexa_hw_bridge's and hexa_ft_driver's package.xml exec_depend/depend list none of hexa_sim, hexa_hw_emulators,
     python3-pybullet
 - doc: README.md
-  quote: '`hexa launch sim` starts ten control processes on Fast DDS, plus the panel (and Foxglove when asked)'
-  test: tests/test_launch.py::test_sim_graph_loads
-  bound: the sim graph's nodes are exactly plant, kinematics, motor_1..6_pid, supervisor, trajectory and hexa_panel; panel:=false
-    leaves the panel out
+  quote: '`hexa launch sim` starts ten control nodes in five processes on Fast DDS (the six PIDs share one, `motor_pids`:'
+  test: tests/test_launch.py::test_the_six_pids_share_a_container_unless_pid_container_is_empty
+  bound: the launcher's processes are the graph's nodes with motor_1..6_pid replaced by one hexa_cli.container process
+    motor_pids running exactly those six nodes; pid_container:="" gives a process per node
+- doc: README.md
+  quote: graph took 83 % of a core at 200 Hz against 160 % with a process each
+  command: python bench/bench_nodes.py
 - doc: README.md
   quote: in the hw graph the bridge stands where the plant is, and the F/T driver `hexa_ft_sensor` publishes `/ft_sensor/wrench`
   test: tests/test_launch.py::test_the_hw_graphs_ft_argument_chooses_who_reads_the_sensor_and_who_tares_it
@@ -1086,9 +1089,13 @@
   test: tests/test_node_teardown.py::test_a_teardown_that_hangs_dumps_where_and_ends_the_process_at_the_limit
   bound: a teardown that hangs ends the process at the limit with status 1 and the stack dump
 - doc: docs/graph.md
-  quote: starts the control graph as ten processes, each a real rclpy node on Fast DDS
+  quote: starts the control graph as five processes of real rclpy nodes on Fast DDS
   test: tests/test_launch.py::test_sim_graph_loads
   bound: the sim graph's nodes are exactly the plant, kinematics, motor_1..6_pid, supervisor, trajectory (and the panel)
+- doc: docs/graph.md
+  quote: the six motor PIDs (six nodes sharing the process `motor_pids`, a container
+  test: tests/test_launch.py::test_the_six_pids_share_a_container_unless_pid_container_is_empty
+  bound: one hexa_cli.container process motor_pids runs exactly motor_1..6_pid; pid_container:="" gives each its own
 - doc: docs/graph.md
   quote: the operator panel joins them by default (`panel:=false` leaves it out)
   test: tests/test_launch.py::test_sim_graph_loads

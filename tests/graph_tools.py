@@ -31,24 +31,29 @@ __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "FtConnection", "ft_conne
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", panel: bool = False,
-              foxglove: bool = False, **parameters) -> Graph:
+              foxglove: bool = False, pid_processes: bool = False, **parameters) -> Graph:
     """The shipped sim graph on ``backend`` and ``clock`` with ``parameters`` ({node: {name: value}}) on top of its
     params file; without the operator panel unless ``panel`` (its port is one per machine, and the control tests
-    measure the graph without it), with the Foxglove node if ``foxglove``.
+    measure the graph without it), with the Foxglove node if ``foxglove``; each PID in a process of its own if
+    ``pid_processes`` (to kill one), else the six in the graph's container.
 
     The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
     """
     graph = load_graph("sim", {"backend": backend, "clock": clock, "panel": str(panel).lower(),
-                               "foxglove": str(foxglove).lower()})
+                               "foxglove": str(foxglove).lower(), **(PID_PROCESSES if pid_processes else {})})
     return override(graph, tmp_path, parameters, drop)
 
 
 def hw_graph(directory: Path, link: Path, drop: tuple[str, ...] = (), panel: bool = False,
-             ft: FtConnection | None = None, **parameters) -> Graph:
+             ft: FtConnection | None = None, pid_processes: bool = False, **parameters) -> Graph:
     """The shipped hw graph on the emulator's tty ``link`` and its F/T sensor on ``ft`` (none: the motor models have
-    none), with ``parameters`` on top, without ``drop``; the panel as in :func:`sim_graph`.
+    none), with ``parameters`` on top, without ``drop``; the panel and the PIDs' processes as in :func:`sim_graph`.
     """
-    return emulated_hw_graph(directory, link, ft or ft_connection("none", directory), parameters, panel, drop)
+    return emulated_hw_graph(directory, link, ft or ft_connection("none", directory), parameters, panel, drop,
+                             PID_PROCESSES if pid_processes else None)
+
+
+PID_PROCESSES = {"pid_container": ""}   # the graphs' argument that runs each PID in a process of its own
 
 
 PERIOD = 0.005   # the board's control period at 200 Hz [s]

@@ -98,7 +98,7 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
     assert all(float(v) < LIMIT / 3 for v in before.values()), before
     assert abs(tripped - (left + TIME)) <= 0.03, (left, tripped)
     lines = [line for line in launcher.lines if "following error:" in line]
-    assert len(lines) == 1 and lines[0].startswith("[motor_1_pid]") and "calling /hexa_bridge/estop" in lines[0], lines
+    assert len(lines) == 1 and "[motor_1_pid]: " in lines[0] and "calling /hexa_bridge/estop" in lines[0], lines
     # 0 V from the trip until the reset (after it the PID is released: it drives again). After the trip the board
     # applied on motor 1 only what the PID had answered to the measurements before it (the bridge sends the latest
     # answer of each motor, every batch), then 0 V for good. How long: within the board's own watchdog (a dead host

@@ -169,7 +169,7 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
     reconnects and the joint states resume; a killed bridge: the board's watchdog switches the motors off.
     """
     emulator = emulators(tmp_path / "tty", "--freeze-seconds", "1.0", "--unplug-seconds", "1.0", realtime=True)
-    graph = hw_graph(tmp_path / "hw", emulator.link)
+    graph = hw_graph(tmp_path / "hw", emulator.link, pid_processes=True)   # (a PID is killed)
     launcher = start(graph)
     try:
         assert probe.wait_for(names.JOINT_STATES, 100, timeout=40), "\n".join(launcher.lines[-30:])

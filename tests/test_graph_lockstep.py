@@ -154,7 +154,7 @@ def test_learning_trials_through_the_lockstep_graph_equal_in_process(tmp_path, h
 
 
 def test_an_unanswered_tick_is_reported_and_the_plant_waits(tmp_path):
-    graph = sim_graph(tmp_path, clock="lockstep", hexa_plant={"lockstep_timeout": 1.0})
+    graph = sim_graph(tmp_path, clock="lockstep", pid_processes=True, hexa_plant={"lockstep_timeout": 1.0})
     probe = Probe({names.JOINT_STATES: JointState, names.DIAGNOSTICS: DiagnosticArray})
     launcher = start(graph)
     try:

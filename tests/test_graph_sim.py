@@ -143,7 +143,7 @@ def motor_error(observer, k: int, t_from: float, t_to: float) -> float:
 
 def test_killed_pid_gets_zero_volts_within_the_timeout(tmp_path, observer):
     timeout = 0.1
-    graph = sim_graph(tmp_path, hexa_plant={"input_timeout": timeout})
+    graph = sim_graph(tmp_path, pid_processes=True, hexa_plant={"input_timeout": timeout})
     launcher = start(graph)
     try:
         assert observer.wait_for(names.POSE_DESIRED, 1, timeout=40)

@@ -36,6 +36,11 @@ def test_sim_graph_loads():
     ("nodes: [{package: hexa_sim, executable: plant_node, name: a, parameters: {x: $(arg y)}}]", "arg y"),
     ("nodes: [{package: hexa_sim, executable: plant_node, name: a, parameters: {x: $(eval open)}}]",
      "cannot evaluate 'open'"),
+    ("nodes: [{package: hexa_sim, executable: plant_node, name: a, container: c, respawn: true}]",
+     "cannot respawn alone"),
+    ("nodes: [{package: hexa_sim, executable: plant_node, name: a, container: 3}]", "container must be a name"),
+    ("nodes: [{package: hexa_sim, executable: plant_node, name: a}, "
+     "{package: hexa_sim, executable: plant_node, name: b, container: a}]", "cannot have a node's name"),
 ])
 def test_bad_graphs_are_refused(tmp_path, text, message):
     path = tmp_path / "g.yaml"
@@ -88,6 +93,26 @@ def test_hexa_launch_runs_and_stops_cleanly(duration):
     # a node that needed SIGTERM (-15) or SIGKILL (-9) is named, with the launcher's last lines
     assert set(stopped.values()) == {0}, (f"every node exits by itself on SIGINT within 5 s: {stopped}\n"
                                           + out.stdout[-2000:])
+
+
+def test_the_six_pids_share_a_container_unless_pid_container_is_empty():
+    """The graphs' PIDs: one process (a container running the six nodes of its part of the graph) by default, in the
+    graph's order at the place of the first; a process each with pid_container:="".
+    """
+    pids = [f"motor_{i}_pid" for i in range(1, 7)]
+    for name in ("sim", "hw"):
+        shared = Launcher(load_graph(name, {"panel": "false"}))
+        nodes = [n.name for n in load_graph(name, {"panel": "false"}).nodes]
+        expected = [("motor_pids" if n == pids[0] else n) for n in nodes if n not in pids[1:]]
+        assert [p.label for p in shared._procs] == expected, [p.label for p in shared._procs]
+        container = next(p for p in shared._procs if p.label == "motor_pids")
+        assert container.cmd[1:3] == ["-m", "hexa_cli.container"]
+        part = load_graph(container.cmd[3])
+        assert [n.name for n in part.nodes] == pids and part.params_file == load_graph(name).params_file
+        assert [n.parameters["motor_index"] for n in part.nodes] == list(range(1, 7))
+        separate = Launcher(load_graph(name, {"panel": "false", "pid_container": ""}))
+        assert [p.label for p in separate._procs] == nodes
+        assert all(p.cmd[1:3] == ["-m", "hexa_cli.entry"] for p in separate._procs)
 
 
 @pytest.mark.slow

@@ -13,6 +13,8 @@ Schema (see hexa_sim/graphs/sim.yaml)::
         parameters: {key: value}         # optional, override the params file (-p key:=value)
         remappings: {from: to}           # optional (-r from:=to)
         respawn: false                   # optional; respawn_delay: 1.0
+        container: motor_pids            # optional: the nodes naming one container share one process (ros2
+                                         # launch's ComposableNodeContainer); empty or absent: a process of its own
         if: $(arg panel)                 # optional, as in ros2 launch: the node runs only when true
 
 A value that is wholly ``$(eval EXPR)`` is ros2 launch's Python expression: EXPR, after its ``$(arg ...)`` are
@@ -51,6 +53,7 @@ class NodeEntry:
     remappings: dict = field(default_factory=dict)
     respawn: bool = False
     respawn_delay: float = 1.0
+    container: str | None = None
 
     def ros_args(self, params_file: Path | None) -> list[str]:
         """The ``--ros-args`` that ``ros2 launch`` would give this node."""
@@ -184,10 +187,15 @@ def load_graph(name: str, overrides: dict[str, str] | None = None) -> Graph:
             raise GraphError(f"{path.name}: nodes[{k}]: 'if' must be true or false, got {condition!r}")
         if not condition:
             continue
+        item["container"] = item.get("container") or None   # ($(arg ...) of an empty argument reads as None)
         try:
             entry = NodeEntry(**item)
         except TypeError as exc:
             raise GraphError(f"{path.name}: nodes[{k}]: {exc}") from exc
+        if entry.container is not None and (not isinstance(entry.container, str) or entry.respawn):
+            raise GraphError(f"{path.name}: nodes[{k}] ({entry.name}): container must be a name, and a node in a "
+                             f"container cannot respawn alone; got container {entry.container!r}, respawn "
+                             f"{entry.respawn}")
         resolve_entry_point(entry.package, entry.executable)
         nodes.append(entry)
     if not nodes:
@@ -195,6 +203,9 @@ def load_graph(name: str, overrides: dict[str, str] | None = None) -> Graph:
     names = [f"{n.namespace}/{n.name}" for n in nodes]
     if len(set(names)) != len(names):
         raise GraphError(f"{path.name}: node names must be unique, got {names}")
+    clashes = sorted({n.container for n in nodes} & {n.name for n in nodes})
+    if clashes:   # (the launcher labels a process by its node's or its container's name)
+        raise GraphError(f"{path.name}: a container cannot have a node's name, got {clashes}")
     params = doc.get("params_file")
     params_path = (path.parent / params) if params else None
     if params_path is not None and not params_path.is_file():

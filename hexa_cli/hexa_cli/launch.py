@@ -1,13 +1,15 @@
 """``hexa launch GRAPH|PKG FILE.launch.py [--composed] [--duration S] [name:=value ...]``: start a node graph, as
 ros2 launch does (options anywhere among the arguments).
 
-Each node runs as its own process with standard --ros-args (or, with --composed, all in one process on one
-executor). Output is prefixed per node. Ctrl-C, SIGTERM or the duration end every process: SIGINT, then
+Each node runs as its own process with standard --ros-args, or in the container its graph entry names (the nodes
+of one container share a process and its executor: hexa_cli.container), or, with --composed, all in one process on
+one executor. Output is prefixed per node or container. Ctrl-C, SIGTERM or the duration end every process: SIGINT, then
 SIGTERM after ``sigint_timeout``, then SIGKILL, by PID. A node that dies is reported, and restarted when its
 graph entry says ``respawn: true``.
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import signal
 import subprocess
@@ -54,13 +56,23 @@ class Launcher:
         self._lock = threading.Lock()
         py = sys.executable
         self._tmp: tempfile.TemporaryDirectory | None = None
-        if composed:  # the container gets the graph as it is here (arguments substituted, parameters overridden)
-            self._tmp = tempfile.TemporaryDirectory(prefix="hexa_graph_")
-            path = dump_graph(graph, Path(self._tmp.name) / graph.path.name)
-            self._procs = [_Proc("container", [py, "-m", "hexa_cli.container", str(path)], None)]
-        else:
-            self._procs = [_Proc(e.name, [py, "-m", "hexa_cli.entry", e.package, e.executable,
-                                          *e.ros_args(graph.params_file)], e) for e in graph.nodes]
+        # a container gets its part of the graph as it is here (arguments substituted, parameters overridden), at
+        # the place of its first node
+        groups: dict[str, list[NodeEntry]] = {}
+        for e in graph.nodes:
+            groups.setdefault("container" if composed else e.container or e.name, []).append(e)
+        self._procs = []
+        for label, entries in groups.items():
+            if not composed and entries[0].container is None:
+                e = entries[0]
+                self._procs.append(_Proc(label, [py, "-m", "hexa_cli.entry", e.package, e.executable,
+                                                 *e.ros_args(graph.params_file)], e))
+                continue
+            if self._tmp is None:
+                self._tmp = tempfile.TemporaryDirectory(prefix="hexa_graph_")
+            part = dataclasses.replace(graph, nodes=tuple(entries))
+            path = dump_graph(part, Path(self._tmp.name) / f"{label}_{graph.path.name}")
+            self._procs.append(_Proc(label, [py, "-m", "hexa_cli.container", str(path)], None))
         self.exits: list[tuple[str, int]] = []
 
     @property

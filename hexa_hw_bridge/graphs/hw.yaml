@@ -13,6 +13,8 @@ arguments:
   ft_device: /dev/ttyACM0 # ft:=serial: the DAQ's serial device
   panel: true             # the operator panel (hexa_panel) on http://127.0.0.1:8080/
   foxglove: false         # the Foxglove app's view (hexa_foxglove) on ws://127.0.0.1:8765
+  pid_container: motor_pids  # the six PIDs share this process (one executor: the graph's CPU a quarter to a
+                             # half less, docs/performance.md); empty (pid_container:=""): a process each
 params_file: hw_params.yaml
 nodes:
   - package: hexa_hw_bridge
@@ -26,12 +28,12 @@ nodes:
     parameters: {transport: $(arg ft), address: $(arg ft_address), port: $(arg ft_port), device: $(arg ft_device)}
     if: "$(eval \"'$(arg ft)' in ('udp', 'serial')\")"
   - {package: hexa_kinematics, executable: kinematics_node, name: hexa_kinematics}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_1_pid, parameters: {motor_index: 1}}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_2_pid, parameters: {motor_index: 2}}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_3_pid, parameters: {motor_index: 3}}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_4_pid, parameters: {motor_index: 4}}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_5_pid, parameters: {motor_index: 5}}
-  - {package: hexa_control, executable: motor_pid_node, name: motor_6_pid, parameters: {motor_index: 6}}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_1_pid, parameters: {motor_index: 1}, container: $(arg pid_container)}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_2_pid, parameters: {motor_index: 2}, container: $(arg pid_container)}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_3_pid, parameters: {motor_index: 3}, container: $(arg pid_container)}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_4_pid, parameters: {motor_index: 4}, container: $(arg pid_container)}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_5_pid, parameters: {motor_index: 5}, container: $(arg pid_container)}
+  - {package: hexa_control, executable: motor_pid_node, name: motor_6_pid, parameters: {motor_index: 6}, container: $(arg pid_container)}
   - package: hexa_control
     executable: hybrid_supervisor_node
     name: hexa_supervisor

@@ -130,15 +130,15 @@ class EmulatorProcess:
 
 
 def hw_graph(directory: Path, link: Path, ft: FtConnection, parameters: dict | None = None, panel: bool = False,
-             drop: tuple[str, ...] = ()) -> Graph:
+             drop: tuple[str, ...] = (), arguments: dict[str, str] | None = None) -> Graph:
     """The shipped hw graph on the emulator's tty ``link`` and its F/T sensor on ``ft``, with ``parameters`` ({node:
     {name: value}}) on top of the graph's params file and of ``ft``'s, merged node by node, without the nodes of
-    ``drop``; the operator panel only if ``panel`` (its port is one per machine). Its params file is written into
-    ``directory``.
+    ``drop``; the operator panel only if ``panel`` (its port is one per machine); the graph's other ``arguments``.
+    Its params file is written into ``directory``.
     """
     Path(directory).mkdir(parents=True, exist_ok=True)
     merged = {node: dict(values) for node, values in ft.parameters.items()}
     for node, values in (parameters or {}).items():
         merged.setdefault(node, {}).update(values)
-    graph = load_graph("hw", {"port": str(link), "panel": str(panel).lower(), **ft.graph_args})
+    graph = load_graph("hw", {"port": str(link), "panel": str(panel).lower(), **ft.graph_args, **(arguments or {})})
     return override(graph, Path(directory), merged, drop)
