@@ -1713,8 +1713,8 @@
 - doc: docs/hardware.md
   quote: The supervisor holds when a force axis's F/T reading goes stale between steps
   test: tests/test_graph_hw.py::test_in_contact_a_silent_or_overloaded_ft_sensor_holds_and_an_estop_leaves_the_plate_on_the_obstacle
-  bound: 'sensor silent / overloaded 2 s in contact: >= 10 held x_r all identical, supervisor says holding, no reading within
-    0.1 s of the fault'
+  bound: 'sensor silent / overloaded 2 s in contact: >= 10 held x_r all identical, supervisor says holding, no reading received
+    from 0.3 s to 1.5 s after the fault'
 - doc: docs/hardware.md
   quote: It stops with an error rather than tare a plate not at rest
   command: hexa experiment ilc --graph hw

@@ -204,8 +204,9 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
         assert wait_until(lambda: any("board rebooted" in line for line in launcher.lines), 5.0)
         assert wait_until(lambda: (v := bridge_values(probe)) and int(v[-1].get("reboots", 0)) == 1
                           and v[-1].get("board_state") == "enabled", 5.0), \
-            [{k: v.get(k) for k in ("reboots", "board_state", "reconnects", "message")}
-             for v in bridge_values(probe)[-5:]]
+            ([{k: v.get(k) for k in ("reboots", "board_state", "reconnects", "message")}
+              for v in bridge_values(probe)[-5:]],
+             [line for line in launcher.lines if any(w in line for w in ("e-stop", "following error", "stalled"))])
         probe.clear()
         assert probe.wait_for(names.JOINT_STATES, 50, timeout=5), "no joint states after the reboot"
         # a dead PID (the helix is moving by now): the bridge sends its motor 0 V within input_timeout
@@ -348,13 +349,13 @@ def test_in_contact_a_silent_or_overloaded_ft_sensor_holds_and_an_estop_leaves_t
             off, off_received = time.time(), time.monotonic()   # the stamps' clock (wall), the probe's (monotonic)
             emulator.signal(sig)
             time.sleep(1.5)
-            last = [t for t, _ in probe.take(names.FT_WRENCH)][-1]
+            received = [t - off_received for t, _ in probe.take(names.FT_WRENCH) if t > off_received]
             held = [m for _, m in probe.take(names.POSE_REFERENCE) if stamp_to_seconds(m.header.stamp) > off + 0.5]
             reports = [s for _, d in probe.take(names.DIAGNOSTICS) for s in d.status if s.name in
                        ("/hexa_supervisor", "/hexa_ft_sensor") and stamp_to_seconds(d.header.stamp) > off + 0.3]
             time.sleep(1.0)
             assert probe.take(names.FT_WRENCH)[-1][0] > off_received + 2.0, f"{what}: the readings did not resume"
-            seen[what] = (pressing, last - off_received, held, {s.name: s.message for s in reports})
+            seen[what] = (pressing, received, held, {s.name: s.message for s in reports})
         sleep_until(origin + dwell + 6.3)   # the same dwell, 1 s after the readings came back
         before_estop = [m.wrench.force.z for _, m in probe.take(names.FT_WRENCH)[-20:]]
         called, wall_minus_monotonic = time.monotonic(), time.time() - time.monotonic()
@@ -365,11 +366,16 @@ def test_in_contact_a_silent_or_overloaded_ft_sensor_holds_and_an_estop_leaves_t
         probe.close()   # its executor thread alive at exit aborts the interpreter
     assert_clean_exit(launcher, codes)
     line = next(line for _, line in emulator.lines if line.startswith("estop:"))
-    for what, (pressing, last, held, messages) in seen.items():
+    for what, (pressing, received, held, messages) in seen.items():
         print(f"{what}: pressing {np.mean(pressing):.2f} N before; {len(held)} held references, the last reading "
-              f"{1e3 * last:.0f} ms after; reports {messages}")
+              f"received {1e3 * max(received, default=0.0):.0f} ms after the fault ({len(received)} after it); "
+              f"reports {messages}")
         assert np.mean(pressing) > 0.5, (what, np.mean(pressing))   # in contact
-        assert last < 0.1, (what, last)   # nothing published in the sensor's place
+        # nothing published in the sensor's place: no reading arrives from 0.3 s after the fault to 1.5 s, where a
+        # reading published in its place (a zero, the last one held) would arrive at the sensor's rate. (Was: the
+        # last reading received within 100 ms of the fault, a delivery time: loaded clean clones received the last
+        # readings sent before the fault 123 and 152 ms after it)
+        assert not [t for t in received if t > 0.3], (what, received)
         held_poses = poses([(0.0, m) for m in held])[1]
         assert len(held) >= 10 and np.ptp(held_poses, axis=0).max() == 0.0, what   # every 50 ms: the same x_r
         assert "holding" in messages.get("/hexa_supervisor", ""), (what, messages)

@@ -86,7 +86,7 @@ def test_hexa_launch_runs_and_stops_cleanly(duration):
     out = subprocess.run([sys.executable, "-m", "hexa_cli.main", "launch", "sim", "--duration", duration],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
-    for name in ("hexa_plant", "hexa_kinematics", "motor_6_pid", "hexa_trajectory"):
+    for name in ("hexa_plant", "hexa_kinematics", "motor_pids", "hexa_trajectory"):   # (motor_pids: the six PIDs)
         assert f"[launch] started {name}" in out.stdout
     assert "died" not in out.stdout and "Traceback" not in out.stdout, out.stdout[-3000:]
     stopped = yaml.safe_load(out.stdout.split("[launch] stopped: ")[1])

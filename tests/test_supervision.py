@@ -247,12 +247,19 @@ def test_watchdog_trips_apart_without_a_limit_or_behind_a_frozen_board_are_enabl
 
 
 def test_a_reboot_is_seen_by_the_clock_going_back_and_the_board_is_greeted_and_enabled():
-    rig = Rig()
+    """The motors are reported off at once (the rebooted board boots disabled and says so in its first Status, 1 ms
+    after the reboot here) until its Status says it is enabled again.
+    """
+    rig = Rig(ft_rate_hz=0.0)
     rig.run(0.2)
-    rig.board.reboot(rig.now)
+    rebooted = rig.now
+    rig.board.reboot(rebooted)
     rig.run(0.2)
     assert rig.sup.reboots == 1
     assert rig.board.handshaken and rig.board.state == p.BoardState.ENABLED
+    changes = [(t - rebooted, enabled) for t, enabled in rig.out.enabled if t >= rebooted]
+    assert [enabled for _, enabled in changes] == [False, True], changes
+    assert changes[0][0] <= 0.006, changes   # within a control period (5 ms) and the wire
 
 
 def test_each_command_the_board_applied_is_reported_at_its_arrival():
