@@ -1,7 +1,8 @@
 """Lockstep benchmarks (``make bench``): the real-time factor of the lockstep sim graph at real_time_factor:=0 (as
-fast as the graph answers), in process mode and composed, on the PyBullet plant (1 kHz physics, 200 Hz control),
-beside the in-process runner (hexa_control.experiments.closed_loop) on the same graph: simulated seconds per wall
-second, over ``--seconds`` of wall time once the graph runs.
+fast as the graph answers), in processes (a PID each, and the graphs' default: the six PIDs in one) and composed, on
+the PyBullet plant (1 kHz physics, 200 Hz control), beside the in-process runner
+(hexa_control.experiments.closed_loop) on the same graph: simulated seconds per wall second, over ``--seconds`` of
+wall time once the graph runs.
 """
 from __future__ import annotations
 
@@ -47,15 +48,18 @@ def main() -> None:
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python "
           f"{platform.python_version()}")
     with tempfile.TemporaryDirectory() as tmp:
-        graph = sim_graph(Path(tmp), backend="pybullet", clock="lockstep", hexa_plant={"real_time_factor": 0.0})
+        graph = sim_graph(Path(tmp), backend="pybullet", clock="lockstep", real_time_factor=0.0)
         loop = ClosedLoop(graph)
         t0 = time.perf_counter()
         loop.run(args.seconds)
         runner = args.seconds / (time.perf_counter() - t0)
         print(f"in-process runner: {runner:.2f}x real time")
-        for composed in (False, True):
-            rtf = graph_rtf(graph, composed, args.seconds)
-            print(f"lockstep graph, {'composed' if composed else 'processes'}: {rtf:.2f}x real time")
+        (Path(tmp) / "separate").mkdir()
+        separate = sim_graph(Path(tmp) / "separate", backend="pybullet", clock="lockstep", pid_processes=True,
+                             real_time_factor=0.0)
+        for label, g, composed in (("processes, a PID each", separate, False),
+                                   ("processes (the PIDs in motor_pids)", graph, False), ("composed", graph, True)):
+            print(f"lockstep graph, {label}: {graph_rtf(g, composed, args.seconds):.2f}x real time")
 
 
 if __name__ == "__main__":

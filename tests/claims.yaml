@@ -2331,7 +2331,10 @@
   command: time python -c "from hexa_control.experiments.contact_experiment import run_ilc; from hexa_control.ilc import
     IlcParams; run_ilc(1.0, IlcParams(), 2, keep=())"
 - doc: docs/performance.md
-  quote: in-process runner (`ClosedLoop`) | 3.5x
+  quote: lockstep graph, composed | 1.00x (capped), 2.55x
+  command: python bench/bench_lockstep.py
+- doc: docs/performance.md
+  quote: 'Until 2026-12-24 this bench measured the pacing, not the graph:'
   command: python bench/bench_lockstep.py
 - doc: docs/performance.md
   quote: The runner computes the same numbers without DDS, so the experiments use it

@@ -31,16 +31,20 @@ __all__ = ["sim_graph", "hw_graph", "EmulatorProcess", "FtConnection", "ft_conne
 
 
 def sim_graph(tmp_path: Path, drop=(), backend: str = "motor_model", clock: str = "wall", panel: bool = False,
-              foxglove: bool = False, pid_processes: bool = False, **parameters) -> Graph:
+              foxglove: bool = False, pid_processes: bool = False, real_time_factor: float | None = None,
+              **parameters) -> Graph:
     """The shipped sim graph on ``backend`` and ``clock`` with ``parameters`` ({node: {name: value}}) on top of its
     params file; without the operator panel unless ``panel`` (its port is one per machine, and the control tests
     measure the graph without it), with the Foxglove node if ``foxglove``; each PID in a process of its own if
-    ``pid_processes`` (to kill one), else the six in the graph's container.
+    ``pid_processes`` (to kill one), else the six in the graph's container; lockstep at most ``real_time_factor``
+    times real time (0: as fast as it answers; None: the graph's default). (A graph argument: the plant's entry
+    passes it as -p, which a params file's value does not override.)
 
     The node-graph tests run on the motor model (fast, no contact); tests/test_graph_pybullet.py on PyBullet.
     """
     graph = load_graph("sim", {"backend": backend, "clock": clock, "panel": str(panel).lower(),
-                               "foxglove": str(foxglove).lower(), **(PID_PROCESSES if pid_processes else {})})
+                               "foxglove": str(foxglove).lower(), **(PID_PROCESSES if pid_processes else {}),
+                               **({} if real_time_factor is None else {"real_time_factor": str(real_time_factor)})})
     return override(graph, tmp_path, parameters, drop)
 
 

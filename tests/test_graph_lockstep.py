@@ -46,8 +46,7 @@ def contact_parameters() -> dict:
 
 def lockstep_graph(tmp_path, task: str):
     params = contact_parameters() if task == "contact" else {}
-    params.setdefault("hexa_plant", {})["real_time_factor"] = 0.0
-    return sim_graph(tmp_path, backend="pybullet", clock="lockstep", **params)
+    return sim_graph(tmp_path, backend="pybullet", clock="lockstep", real_time_factor=0.0, **params)
 
 
 def run_graph(graph, composed: bool = False, seconds: float = RUN, bag=None) -> dict[str, dict[int, np.ndarray]]:
