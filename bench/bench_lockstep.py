@@ -7,6 +7,7 @@ wall time once the graph runs.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import sys
@@ -17,24 +18,29 @@ from pathlib import Path
 from sensor_msgs.msg import JointState
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-from graph_tools import sim_graph, start, wait_until  # noqa: E402
+from graph_tools import free_port, sim_graph, start, wait_until  # noqa: E402
 
 from hexa_cli.probe import Probe  # noqa: E402
 from hexa_control.experiments.closed_loop import ClosedLoop  # noqa: E402
 from hexa_msgs_py import names  # noqa: E402
 from hexa_msgs_py.convert import stamp_to_seconds  # noqa: E402
+from hexa_panel.browser import open_panel  # noqa: E402
 
 
-def graph_rtf(graph, composed: bool, seconds: float) -> float:
+def graph_rtf(graph, composed: bool, seconds: float, viewer=contextlib.nullcontext) -> float:
+    """Simulated seconds (of /joint_states stamps) per wall second over ``seconds``, with ``viewer()`` (a context
+    manager) entered once the graph runs.
+    """
     probe = Probe({names.JOINT_STATES: JointState}, depth=100_000)
     launcher = start(graph, composed)
     last = lambda: stamp_to_seconds(probe.take(names.JOINT_STATES)[-1][1].header.stamp)  # noqa: E731
     try:
         if wait_until(lambda: len(probe.take(names.JOINT_STATES)) > 100, 90.0) is None:
             raise RuntimeError("\n".join(launcher.lines[-20:]))
-        t0, s0 = time.monotonic(), last()
-        time.sleep(seconds)
-        return (last() - s0) / (time.monotonic() - t0)
+        with viewer():
+            t0, s0 = time.monotonic(), last()
+            time.sleep(seconds)
+            return (last() - s0) / (time.monotonic() - t0)
     finally:
         launcher.stop()
         probe.close()
@@ -60,6 +66,14 @@ def main() -> None:
         for label, g, composed in (("processes, a PID each", separate, False),
                                    ("processes (the PIDs in motor_pids)", graph, False), ("composed", graph, True)):
             print(f"lockstep graph, {label}: {graph_rtf(g, composed, args.seconds):.2f}x real time")
+        # what `hexa launch sim` starts (real_time_factor 1, the panel on), the page open in headless Chromium
+        (Path(tmp) / "default").mkdir()
+        port = free_port()
+        default = sim_graph(Path(tmp) / "default", backend="pybullet", clock="lockstep", panel=True,
+                            hexa_panel={"port": port})
+        rtf = graph_rtf(default, False, args.seconds, viewer=lambda: open_panel(port))
+        print(f"the default graph (`hexa launch sim`: real_time_factor 1, the panel open in headless Chromium): "
+              f"{rtf:.2f}x real time")
 
 
 if __name__ == "__main__":
