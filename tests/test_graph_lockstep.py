@@ -18,7 +18,7 @@ from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
 
 from hexa_cli.bag import BagRecorder
-from hexa_cli.probe import Probe
+from hexa_cli.probe import Probe, set_parameter
 from hexa_control.experiments.closed_loop import ClosedLoop
 from hexa_control.experiments.contact_experiment import TouchTrial, run_ilc
 from hexa_control.experiments.contact_graph import run_contact_graph
@@ -45,7 +45,9 @@ def contact_parameters() -> dict:
 
 
 def lockstep_graph(tmp_path, task: str):
+    """The lockstep graph of ``task``, as fast as it answers, its plant paused until run_graph's probe subscribed."""
     params = contact_parameters() if task == "contact" else {}
+    params["hexa_plant"] = params.get("hexa_plant", {}) | {"paused": True}
     return sim_graph(tmp_path, backend="pybullet", clock="lockstep", real_time_factor=0.0, **params)
 
 
@@ -62,6 +64,12 @@ def run_graph(graph, composed: bool = False, seconds: float = RUN, bag=None) -> 
     launcher = start(graph, composed)
     last = lambda: max((stamp_to_ns(m.header.stamp) for _, m in probe.take(names.JOINT_STATES)), default=-1)  # noqa
     try:
+        # the plant starts paused (lockstep_graph) and resumes once the probe and the recorder subscribed: as fast
+        # as it answers, the composed graph ran 5.5 s of simulated time before the probe's subscriptions matched
+        unmatched = probe.wait_for_publishers(60.0)
+        assert not unmatched, f"the probe never matched {unmatched}\n" + "\n".join(launcher.lines[-30:])
+        assert recorder is None or recorder.wait_for_topics(timeout=20.0), "the recorder never matched its topics"
+        assert set_parameter(probe, "/hexa_plant", "paused", False).successful
         assert wait_until(lambda: last() >= seconds * 1e9, 60 + 4 * seconds), "\n".join(launcher.lines[-30:])
         time.sleep(0.5)
     finally:

@@ -31,11 +31,13 @@ class Probe:
         self.node = Node(f"hexa_probe_{os.getpid()}_{id(self) % 100000}", context=self.context)
         self.messages = defaultdict(list)
         self._lock = threading.Lock()
+        self._subscriptions = {}
         for name, kind in topics.items():
             # a deep queue: the probe may be descheduled for a while, but must not drop what was sent
             qos = QoSProfile(history=STATE_QOS.history, depth=depth, reliability=STATE_QOS.reliability,
                              durability=STATE_QOS.durability)
-            self.node.create_subscription(kind, name, lambda m, n=name: self._store(n, m), qos)
+            self._subscriptions[name] = self.node.create_subscription(kind, name,
+                                                                      lambda m, n=name: self._store(n, m), qos)
         # the nodes' executor: on four 200 Hz topics it takes this process 15 % of a core, SingleThreaded 33 %
         self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
@@ -66,6 +68,17 @@ class Probe:
                 return True
             time.sleep(0.05)
         return False
+
+    def wait_for_publishers(self, timeout: float = 20.0) -> list[str]:
+        """Wait up to ``timeout`` [s] until each topic's subscription is matched to a publisher (what is published
+        from then on arrives); the topics that are not, by then (empty: all are).
+        """
+        deadline = time.monotonic() + timeout
+        while True:
+            unmatched = [name for name, sub in self._subscriptions.items() if sub.get_publisher_count() == 0]
+            if not unmatched or time.monotonic() > deadline:
+                return unmatched
+            time.sleep(0.02)
 
     def close(self) -> None:
         """Stop and destroy the probe's node (again: nothing)."""
