@@ -101,6 +101,7 @@ def rig():
         r.close()
 
 
+@pytest.mark.wallclock   # it judges the box's 500 Hz at the subscriber: a clean clone's parallel pass, loaded, got 52
 def test_the_driver_reads_the_box_in_its_calibrated_scale_and_tares(rig):
     r = rig()
     r.spin(2.0)
