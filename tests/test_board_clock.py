@@ -40,6 +40,31 @@ def test_stamps_follow_the_board_not_the_delays(offset, seed, start_us):
     assert np.all(steps <= 1e-4 * PERIOD_US * 1e-6 + tolerance)   # longer only by the drift allowance
 
 
+@settings(deadline=None, max_examples=30)
+@given(seed=st.integers(0, 2 ** 32 - 1), slow=st.floats(1e-4, 3e-3))
+def test_a_faster_frame_is_slewed_into_the_stamps(seed, slow):
+    """The bridge's case: a Feedback's 3.8 ms on the wire taken off. The first 400 frames (2 s, past the clock's
+    settling second) are read ``slow`` later than the 1000 after them, as on a host loaded while the graph starts,
+    each with an exponential 0.5 ms on top. From the last slow frame on the stamps' steps stay within the period
+    +- the slew (25 us), never after their read, never before the truth, and they reach the new least offset
+    within ``slow`` / slew plus its spread.
+    """
+    rng = np.random.default_rng(seed)
+    n, late = 1400, 400
+    board = PERIOD_US * np.arange(n)
+    transmission, least = 0.0038, 0.0042
+    received = board * 1e-6 + least + np.where(np.arange(n) < late, slow, 0.0) + rng.exponential(0.0005, n)
+    clock = BoardClock(transmission=transmission, drift=0.0)   # the least offset is then the running minimum
+    stamps, _ = feed(clock, board, received)
+    truth = board * 1e-6 + least - transmission
+    assert np.all(stamps >= truth - 1e-12) and np.all(stamps <= received + 1e-12)
+    steps = np.diff(stamps[late - 1:]) - PERIOD_US * 1e-6   # from the last slow frame on
+    assert np.all(np.abs(steps) <= clock.slew * PERIOD_US * 1e-6 + 1e-9), np.abs(steps).max()
+    settled = late + int(np.ceil(slow / (clock.slew * PERIOD_US * 1e-6))) + 100
+    best = np.minimum.accumulate(received - transmission - board * 1e-6)
+    assert np.all(np.abs(stamps[settled:] - board[settled:] * 1e-6 - best[settled:]) <= 1e-9)
+
+
 @pytest.mark.parametrize("drift", [1e-4, 0.0])
 def test_a_drifting_board_clock_is_followed(drift):
     """The board's crystal 50 ppm slow, for an hour: with the 100 ppm allowance the stamps stay within 1 ms of the
@@ -71,3 +96,7 @@ def test_the_transmission_time_is_taken_off():
 def test_bad_settings_are_refused():
     with pytest.raises(ValueError, match="transmission"):
         BoardClock(transmission=-1.0)
+    with pytest.raises(ValueError, match="slew"):
+        BoardClock(slew=0.0)
+    with pytest.raises(ValueError, match="settle"):
+        BoardClock(settle=-1.0)

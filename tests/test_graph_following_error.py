@@ -60,7 +60,7 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
         assert wait_until(lambda: any(v.get("board_state") == "estop" for v in bridge_values(probe)), 12.0), \
             "\n".join(launcher.lines[-30:])
         zeros = [m for m in after(probe, COMMAND, stuck) if m.effort[0] == 0.0]
-        assert zeros, "motor 1's PID never commanded 0 V"
+        assert zeros, "motor 1's PID never commanded 0 V:\n" + "\n".join(launcher.lines[-40:])
         tripped = stamp_to_seconds(zeros[0].header.stamp)
         time.sleep(1.0)   # latched
         latched = (bridge_values(probe)[-1], node_values(probe, "/motor_1_pid")[-1],

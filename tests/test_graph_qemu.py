@@ -62,7 +62,8 @@ def test_the_hw_graph_drives_the_firmware_on_an_emulated_cortex_m3(tmp_path, pro
             assert len(home) > 100 and home_rms <= 1.5e-3, (len(home), home_rms)
             # Feedback at the board's rate: the joint states carry the board's latch times, 5 ms apart, mapped to the
             # host's clock by the bridge's estimate of the offset, whose corrections (a frame read faster than any
-            # before) shorten a step by tens of us (measured: 4938-5001 us, 97.8 % within 5 us)
+            # before) are slewed at 0.5 %, a step shortened by at most 25 us (hexa_hw_bridge.board_clock; taken at
+            # once, they put 4872-4938 us steps here on a loaded host, 2026-12-24 and 25)
             states = probe.take(names.JOINT_STATES)
             stamps = np.array([stamp_to_seconds(m.header.stamp) for _, m in states[-1000:]])
             steps_us = np.diff(stamps) * 1e6

@@ -73,10 +73,11 @@ class MotorPidNode(Node):
         self._pub_state = self.create_publisher(JointState, "~/state", qos.STATE_QOS) if selection.publish_state \
             else None
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
-        self.create_subscription(JointState, names.JOINT_REFERENCE, self._on_reference, qos.STATE_QOS)
-        self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, qos.STATE_QOS)
+        inputs = qos.STATE_QOS if self.lockstep else qos.LOOP_INPUT_QOS   # on wall time, the newest sample only
+        self.create_subscription(JointState, names.JOINT_REFERENCE, self._on_reference, inputs)
+        self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, inputs)
         if selection.effort_input:
-            self.create_subscription(JointState, names.JOINT_EFFORT, self._on_effort, qos.STATE_QOS)
+            self.create_subscription(JointState, names.JOINT_EFFORT, self._on_effort, inputs)
         self.create_subscription(Bool, names.MOTORS_ENABLED, lambda msg: self.core.set_powered(msg.data),
                                  qos.LATCHED_QOS)
         self.create_service(Trigger, "~/reset_fault", self._reset_fault)
