@@ -64,13 +64,21 @@ def test_the_hw_graph_drives_the_firmware_on_an_emulated_cortex_m3(tmp_path, pro
             # host's clock by the bridge's estimate of the offset, whose corrections (a frame read faster than any
             # before) are slewed at 0.5 %, a step shortened by at most 25 us (hexa_hw_bridge.board_clock; taken at
             # once, they put 4872-4938 us steps here on a loaded host, 2026-12-24 and 25)
+            # Every step is judged on the board's grid, a multiple of the period: a sample this probe lost to DDS
+            # (a 10001 us step once in 1000 on a host at 22.6 ms, 2026-12-25) is no step of the board's clock. That
+            # each Feedback reached the bridge is judged by its sequence gaps (none); this probe's share of them
+            # (at least 99 %) below
             states = probe.take(names.JOINT_STATES)
             stamps = np.array([stamp_to_seconds(m.header.stamp) for _, m in states[-1000:]])
             steps_us = np.diff(stamps) * 1e6
-            assert abs(np.median(steps_us) - PERIOD_US) <= 1.0 and np.all(np.abs(steps_us - PERIOD_US) <= 100.0), (
+            periods = np.maximum(np.rint(steps_us / PERIOD_US), 1.0)
+            off_grid = steps_us - periods * PERIOD_US
+            assert abs(np.median(steps_us) - PERIOD_US) <= 1.0 and np.all(np.abs(off_grid) <= 100.0), (
                 np.unique(np.rint(steps_us)))
+            assert len(stamps) >= 0.99 * (periods.sum() + 1), (len(stamps), periods.sum() + 1)
             rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
             link = bridge_values(probe)[-1]
+            assert link["sequence_gaps"] == "0", link
             # the commanded voltages at the PWM pins: the helix drives every motor both ways
             moving = [s for s in board.pwm if s.enable == 1 and any(s.duty)]
             assert len(moving) > 20 and all(any(s.duty[m] and s.reverse[m] == r for s in moving)
