@@ -164,11 +164,17 @@ def test_the_helix_on_the_pybullet_robot_in_processes(tmp_path, emulators):
     assert values and values[-1]["board_state"] == "enabled", values[-1:]
 
 
+FREEZE = 0.2   # [s] test_faults_on_the_emulator's frozen board
+
+
 def test_faults_on_the_emulator(tmp_path, probe, emulators):
     """E-stop latches until reset; a frozen board is reported within 3 frames; unplugged and replugged, the bridge
     reconnects and the joint states resume; a killed bridge: the board's watchdog switches the motors off.
     """
-    emulator = emulators(tmp_path / "tty", "--freeze-seconds", "1.0", "--unplug-seconds", "1.0", realtime=True)
+    # A frozen board's PWM runs on at the voltages it held, and its motors with it: after a 1 s freeze, on a host at
+    # 20.6-22 ms (2026-12-25), arms had moved 0.34-0.56 rad and a PID's following-error trip e-stopped the board (6
+    # runs of 7), which the reboot below then found latched. 0.2 s shows the silence report as well (3 frames)
+    emulator = emulators(tmp_path / "tty", "--freeze-seconds", str(FREEZE), "--unplug-seconds", "1.0", realtime=True)
     graph = hw_graph(tmp_path / "hw", emulator.link, pid_processes=True)   # (a PID is killed)
     launcher = start(graph)
     try:
@@ -188,7 +194,7 @@ def test_faults_on_the_emulator(tmp_path, probe, emulators):
             assert wait_until(lambda t=t_freeze: silent_reports(launcher, t), 5.0)
             report = silent_reports(launcher, t_freeze)[0]
             gaps_ms.append(float(report.split("no Feedback for ")[1].split(" ms")[0]))
-            time.sleep(1.5)   # the board thaws after 1 s
+            time.sleep(1.5)   # the board thaws, and the bridge's report of a silence may come again (SILENCE_LOG)
         gap_ms = min(gaps_ms)
         assert gap_ms <= 3 * 5.0 + 5.0, gaps_ms
         # unplug and replug
