@@ -298,10 +298,10 @@ def test_the_ft_sensor_through_the_board(tmp_path, emulators):
     assert {m.header.frame_id for m in got} == {names.FT_FRAME}
     # the board's latches, 10 ms apart (a reading lost on the wire or to DDS leaves a 20 ms gap, never less), mapped
     # to the host clock by the least delay seen (BoardClock): that offset never rises but by the drift (100 ppm), and
-    # it falls when a frame arrives faster than any before (in one step in the clock's first second, slewed at
-    # 0.5 % after it, which a step here would count only past 0.5 ms of correction: the clock's step when
-    # clamped at its read). So a stamp is never later than the grid,
-    # and the few steps down are judged as such: the test asked for every gap within 0.5 ms of the grid before, and
+    # it falls when a frame arrives faster than any before: in one step in the clock's first second, then slewed at
+    # 0.5 % (0.05 ms a reading here, under the 0.5 ms a step down below counts from; a correction steps only where a
+    # stamp would come after its frame's read). So no gap is longer than the grid's, and the few steps down are
+    # judged as such: the test asked for every gap within 0.5 ms of the grid before, and
     # idle runs on a slow hour had one step of 0.54-1.78 ms in 300 readings (with the line 87 % busy, the emulator
     # late 16-70 times in 5 s)
     off = np.diff(stamps) / 0.010 - np.round(np.diff(stamps) / 0.010)

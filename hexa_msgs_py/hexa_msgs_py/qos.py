@@ -15,7 +15,7 @@ STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=Re
 # A wall-clock control loop's inputs (the motor PIDs' measurement and reference): the newest sample only. A loop that
 # fell behind then acts on the latest measurement, not on a queue of stale ones: with STATE_QOS's 10, the hw graph's
 # six PIDs in one process, starved while the graph's other nodes started, ran a full queue (50 ms at 200 Hz) behind
-# the board and the hold at start oscillated into a following-error trip (0.65-0.9 rad, 4 of 8 runs of
+# the board and the hold at start oscillated into a following-error trip (0.65-0.9 rad, 4 of 7 runs of
 # test_graph_following_error). In lockstep every tick is answered: STATE_QOS there.
 LOOP_INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                             durability=DurabilityPolicy.VOLATILE)
