@@ -53,6 +53,10 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
     try:
         origin = trajectory_start(probe, 40.0)
         time.sleep(max(0.0, origin + HELIX["start_delay"] + 1.0 - time.time()))
+        # the PIDs' process can come up after the trajectory's start on a slow host (a clean clone at 20.8 ms had no
+        # PID report by then): the arm sticks once all six have reported
+        assert wait_until(lambda: all(node_values(probe, f"/motor_{i}_pid") for i in range(1, 7)), 30.0), \
+            "\n".join(launcher.lines[-30:])
         before = {f"motor_{i}": node_values(probe, f"/motor_{i}_pid")[-1]["following_error_max_rad"]
                   for i in range(1, 7)}
         stuck = time.time()

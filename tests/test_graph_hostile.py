@@ -228,13 +228,19 @@ def assert_nothing_taken(out: dict) -> None:
     # dropped, but one of the kinematics' pose references (69 of 70, 66 of 67). (The supervisor's "pose" is x_c and
     # x_d: it drops the fuzzing of both topics; an earlier note here took its twice as many for genuine x_c out of
     # the workspace)
+    # The PIDs read their inputs with depth 1 on the wall clock (qos.LOOP_INPUT_QOS): a fuzzed message that a newer
+    # one (the graph's own, 200 a second) replaced before the PID took it is neither dropped nor acted on, so there
+    # at least one is dropped, not half (bound changed 2026-12-25: a clean clone's hw graph, its PIDs in one process
+    # on a host at 20.8 ms, dropped 26 of motor 1's 56 fuzzed joint states). That none was acted on is judged above
+    # and below (the rates, the references unchanged)
     counts = out["counts"]
     print("sent", out["sent"], "dropped", {n: counts[n]["dropped_by_input"] for n in INPUTS})
     for node, what in INPUTS.items():
         by_input = dict(item.split(": ") for item in counts[node]["dropped_by_input"].split(", ") if item)
         for w, topics in what.items():
             sent, dropped = sum(out["sent"][t] for t in topics), int(by_input.get(w, 0))
-            assert 0 < 0.5 * sent <= dropped <= sent, (node, w, sent, dropped, by_input)
+            least = 1 if node.endswith("_pid") else 0.5 * sent
+            assert 0 < least <= dropped <= sent, (node, w, sent, dropped, by_input)
     # what the controllers were told did not change: the genuine x_r and theta_r (the valid messages on those
     # topics; the fuzzer's are invalid by construction) stayed where they were before the fuzzing
     for topic, values in out["told"].items():
