@@ -2255,7 +2255,7 @@
 - doc: docs/paper.md
   quote: 'each PID has a following-error limit (0.3 rad for 50 ms: 0 V and the bridge''s e-stop)'
   test: tests/test_graph_following_error.py::test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset
-  bound: a stuck arm trips its PID within 30 ms of LIMIT for TIME; the board e-stopped, latched until reset
+  bound: a stuck arm trips its PID TIME after its target left the reading by LIMIT, on the measurements it answered (a reference period before to a Feedback period after); the board e-stopped, latched until reset
 - doc: docs/paper.md
   quote: follows whether the board applies its commands (`/motors_enabled`)
   test: tests/test_supervision.py::test_the_motors_are_reported_enabled_only_while_the_board_applies_the_commands

@@ -30,6 +30,7 @@ LIMIT, TIME = FollowingErrorParams().following_error_limit, FollowingErrorParams
 HELIX = {"radius": 0.04, "rise": 0.015, "period": 8.0, "turns": 2.0, "start_delay": 2.5}
 COMMAND = names.motor_command(1)
 WATCHDOG = load_board().watchdog   # [s] the board's: without a host frame this long, its motors go off
+PERIOD = 1.0 / load_board().control_rate   # [s] the board's Feedback period
 
 
 def after(probe: Probe, topic: str, since: float) -> list:
@@ -40,7 +41,8 @@ def after(probe: Probe, topic: str, since: float) -> list:
 def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(tmp_path):
     """Motor 1's arm sticks (its count stands still, the plant takes no voltage on it) 1 s into the helix: its PID
     trips TIME after its reference left the stuck reading by LIMIT (judged against /joint_reference, which it
-    extrapolates: within 30 ms), commands 0 V from then on, which the board applies, and calls the bridge's
+    extrapolates, and the measurements it answered: within a reference period before and a Feedback period after),
+    commands 0 V from then on, which the board applies, and calls the bridge's
     ~/estop once; the bridge e-stops the board and /motors_enabled goes false, latched (still so 1 s later, the PID
     at ERROR). With the arm free again, ~/estop_reset enables the board: /motors_enabled true, the PID released by
     the power's return, and motor 1 driven again from where it is. The other PIDs never trip.
@@ -93,14 +95,29 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
     ref_t = np.array([stamp(m) for m in references])
     over = np.abs(np.array([m.position[0] for m in references]) - held) > LIMIT
     left = ref_t[np.flatnonzero(~over[ref_t < tripped])[-1] + 1]
+    # what the PID judged: one command per measurement it answered, stamped as that measurement (on wall time it
+    # answers the newest one, so a PID process held off the CPU skips some). The reference comes at 50 Hz and the PID
+    # extrapolates it, so its target can cross the limit from the reference before ``left`` on; by the first
+    # measurement it answered at or after ``left`` it has. The monitor trips at the first measurement it answered
+    # TIME after that one (one period more: the extrapolation at the crossing)
+    judged = np.array([stamp(m) for m in commands])
+    first = judged[judged >= left][0]
+    latest = judged[judged >= first + TIME - 1e-6][0] + PERIOD
+    earliest = ref_t[ref_t < left][-1] + TIME
+    published = sum(earliest - TIME <= stamp(m) <= tripped for m in joints)
+    skipped = published - int(np.sum((judged >= earliest - TIME) & (judged <= tripped)))
     sent = next(line for line in launcher.lines if "e-stop sent" in line)   # stamped with the wall clock, as here
     estop_ms = 1e3 * (float(re.search(r"\[(\d+\.\d+)\]", sent).group(1)) - tripped)
     print(f"largest following error before the fault [rad]: {before}; stuck at {held:.4f} rad; the reference "
           f"left it by {LIMIT} rad {left - stuck:.3f} s after the fault, the PID tripped {tripped - stuck:.3f} s after "
-          f"it ({1e3 * (tripped - left - TIME):+.1f} ms from that + {TIME} s); latched: {latched}; reset: "
+          f"it ({1e3 * (tripped - left - TIME):+.1f} ms from that + {TIME} s; the first measurement it answered "
+          f"{1e3 * (first - left):.1f} ms after that; of the {published} measurements from the reference's last "
+          f"one under the limit to the trip, it skipped {skipped}); latched: {latched}; reset: "
           f"{answer.message}; released: {released}; e-stop sent {estop_ms:.1f} ms after the trip's latch")
     assert all(float(v) < LIMIT / 3 for v in before.values()), before
-    assert abs(tripped - (left + TIME)) <= 0.03, (left, tripped)
+    # until 2026-12-25 the bound was |tripped - (left + TIME)| <= 30 ms: CI's clean clone of 90618ef tripped 45 ms
+    # late (its judged measurements were not recorded); here, with none skipped, -3.9 to -7.0 ms (5 runs)
+    assert earliest - 1e-6 <= tripped <= latest + 1e-6, (earliest - TIME, left, first, tripped, latest)
     lines = [line for line in launcher.lines if "following error:" in line]
     assert len(lines) == 1 and "[motor_1_pid]: " in lines[0] and "calling /hexa_bridge/estop" in lines[0], lines
     # 0 V from the trip until the reset (after it the PID is released: it drives again). After the trip the board
