@@ -1,7 +1,8 @@
 """All nodes of a graph in one process on one executor (``hexa launch G --composed``).
 
 ``python -m hexa_cli.container GRAPH [name:=value ...]``: each node class (its module's COMPOSABLE)
-is built with the same --ros-args a separate process would get, then all spin on one EventsExecutor.
+is built with the same --ros-args a separate process would get, then all spin on one EventsExecutor; nodes that
+read the same topic with the same QoS share one subscription (hexa_msgs_py.shared).
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 
 from hexa_cli.graph import load_graph, resolve_entry_point
-from hexa_msgs_py import stop
+from hexa_msgs_py import shared, stop
 from hexa_msgs_py.node import spin_until_signal
 
 from .launch import parse_overrides
@@ -22,6 +23,7 @@ def main(argv: list[str]) -> int:
     stop.install()  # a SIGINT while the nodes are built ends the container cleanly (see hexa_msgs_py.stop)
     graph = load_graph(argv[0], parse_overrides(argv[1:]))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    shared.enable()   # the nodes here live and end together: those that read the same topic share its subscription
     nodes = []
     try:
         for entry in graph.nodes:

@@ -182,7 +182,8 @@ class TrajectoryParams:
                               read_only=True)
     ready_topic: str = spec("/joint_reference", "start only when this topic has ready_subscribers subscribers",
                             read_only=True)
-    ready_subscribers: int = spec(6, "subscribers of ready_topic that mean the graph is up (the six PIDs)",
+    ready_subscribers: int = spec(6, "subscribers of ready_topic that mean the graph is up (the six PIDs, each "
+                                     "with its own reader, also in a container)",
                                   low=0, high=100, read_only=True)
     loop: bool = spec(False, "start over at the end", read_only=True)
     waypoints: tuple = spec((0.0,), "point_to_point: poses [x, y, z, alpha, beta, gamma] ... in m and rad",

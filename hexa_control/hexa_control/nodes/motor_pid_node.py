@@ -24,7 +24,7 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
 from hexa_description import load_geometry, load_motors
-from hexa_msgs_py import names, qos
+from hexa_msgs_py import names, qos, shared
 from hexa_msgs_py.convert import (
     JOINT_READING_MARGIN,
     JOINT_SPEED_MARGIN,
@@ -74,12 +74,16 @@ class MotorPidNode(Node):
             else None
         self._pub_diag = self.create_publisher(DiagnosticArray, names.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         inputs = qos.STATE_QOS if self.lockstep else qos.LOOP_INPUT_QOS   # on wall time, the newest sample only
-        self.create_subscription(JointState, names.JOINT_REFERENCE, self._on_reference, inputs)
-        self.create_subscription(JointState, names.JOINT_STATES, self._on_measurement, inputs)
+        # in a container the PIDs share their reading of the inputs (hexa_msgs_py.shared: at 200 Hz, 1200
+        # /joint_states deliveries a second become 200). On the wall clock each keeps its own /joint_reference reader,
+        # which the trajectory counts to know the PIDs are up (its ready_subscribers; in lockstep it does not wait)
+        (shared.subscribe if self.lockstep else Node.create_subscription)(
+            self, JointState, names.JOINT_REFERENCE, self._on_reference, inputs)
+        shared.subscribe(self, JointState, names.JOINT_STATES, self._on_measurement, inputs)
         if selection.effort_input:
-            self.create_subscription(JointState, names.JOINT_EFFORT, self._on_effort, inputs)
-        self.create_subscription(Bool, names.MOTORS_ENABLED, lambda msg: self.core.set_powered(msg.data),
-                                 qos.LATCHED_QOS)
+            shared.subscribe(self, JointState, names.JOINT_EFFORT, self._on_effort, inputs)
+        shared.subscribe(self, Bool, names.MOTORS_ENABLED, lambda msg: self.core.set_powered(msg.data),
+                         qos.LATCHED_QOS)
         self.create_service(Trigger, "~/reset_fault", self._reset_fault)
         self.create_timer(1.0, self._publish_diagnostics)
 
