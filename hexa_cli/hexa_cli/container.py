@@ -1,8 +1,8 @@
 """All nodes of a graph in one process on one executor (``hexa launch G --composed``).
 
 ``python -m hexa_cli.container GRAPH [name:=value ...]``: each node class (its module's COMPOSABLE)
-is built with the same --ros-args a separate process would get, then all spin on one EventsExecutor; nodes that
-read the same topic with the same QoS share one subscription (hexa_msgs_py.shared).
+is built with the same --ros-args a separate process would get, then all spin on one EventsExecutor; the
+subscriptions the nodes make through hexa_msgs_py.shared (the motor PIDs' inputs) are one per topic and QoS.
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def main(argv: list[str]) -> int:
     stop.install()  # a SIGINT while the nodes are built ends the container cleanly (see hexa_msgs_py.stop)
     graph = load_graph(argv[0], parse_overrides(argv[1:]))
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-    shared.enable()   # the nodes here live and end together: those that read the same topic share its subscription
+    shared.enable()   # the nodes here live and end together, so they may share their input subscriptions
     nodes = []
     try:
         for entry in graph.nodes:
