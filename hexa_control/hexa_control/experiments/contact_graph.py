@@ -44,7 +44,8 @@ from .report import pose_series, resample
 if TYPE_CHECKING:   # the hardware path's emulators are imported when it runs
     from hexa_hw_emulators.emulator_process import FtConnection
 
-__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "HW_TARE", "run_contact_graph", "tare_at_rest",
+__all__ = ["BAG_TOPICS", "ITERATION_TOPIC", "TARGETS", "HW_START_DELAY", "HW_TARE", "run_contact_graph", "resume_plant",
+           "tare_at_rest",
            "trajectory_start",
            "emulator_arguments",
            "hw_contact_graph", "hw_config", "bag_trial_on_ft", "run_hw_trial"]
@@ -188,6 +189,15 @@ def _tare_before_trials(probe: Probe, tare_at: float, timeout: float, echo) -> f
     return origin
 
 
+def resume_plant(probe: Probe) -> None:
+    """Resume the launched lockstep plant, started ``paused`` so that what records the run subscribed first;
+    RuntimeError when it does not.
+    """
+    result = set_parameter(probe, "/hexa_plant", "paused", False)
+    if not result.successful:
+        raise RuntimeError(f"the plant did not resume: {result.reason}")
+
+
 def _start_recorded(probe: Probe, recorder: BagRecorder, timeout: float) -> None:
     """Resume the paused lockstep plant once ``recorder`` subscribes to every one of BAG_TOPICS (matched to its
     publisher); RuntimeError naming those it did not within ``timeout`` [s].
@@ -196,9 +206,7 @@ def _start_recorded(probe: Probe, recorder: BagRecorder, timeout: float) -> None
         missing = sorted(set(BAG_TOPICS) - set(recorder.counts))
         raise RuntimeError(f"the recorder did not subscribe to all of {', '.join(BAG_TOPICS)} within {timeout} s "
                            f"(not to: {', '.join(missing) or 'none; some not yet matched to their publisher'})")
-    result = set_parameter(probe, "/hexa_plant", "paused", False)
-    if not result.successful:
-        raise RuntimeError(f"the plant did not resume: {result.reason}")
+    resume_plant(probe)
 
 
 def run_contact_graph(bag: Path, initial: float = 1.0, ilc: IlcParams | None = None, trials: int = 3,

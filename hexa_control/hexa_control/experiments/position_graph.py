@@ -23,6 +23,7 @@ from ..pid import PidParams
 from ..position_loop import LoopParams
 from ..trajectory import Helix
 from .closed_loop import experiment_graph
+from .contact_graph import resume_plant
 from .position_experiment import HelixRun, PositionExperiment, helix_parameters
 
 __all__ = ["run_helix_graph"]
@@ -41,8 +42,16 @@ def run_helix_graph(mode: str, gains: list[PidParams], loop: LoopParams, experim
     last = lambda: max((stamp_to_ns(m.header.stamp) for _, m in probe.take(names.JOINT_STATES)), default=-1)  # noqa
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            graph = experiment_graph(Path(tmp), helix_parameters(mode, gains, loop, exp))
+            params = helix_parameters(mode, gains, loop, exp)
+            # the plant starts paused until the probe is matched: a clean clone's graph, up sooner than the probe,
+            # ran its first 1.5 s unseen
+            params["hexa_plant"] = params.get("hexa_plant", {}) | {"paused": True}
+            graph = experiment_graph(Path(tmp), params)
             with Launcher(graph, composed=composed, echo=lambda line: None):
+                unmatched = probe.wait_for_publishers(timeout)
+                if unmatched:
+                    raise RuntimeError(f"no publisher of {', '.join(unmatched)} matched the probe within {timeout} s")
+                resume_plant(probe)
                 deadline = time.monotonic() + timeout
                 while last() < seconds * 1e9 and time.monotonic() < deadline:
                     time.sleep(0.1)
