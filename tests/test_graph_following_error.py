@@ -116,7 +116,7 @@ def test_a_stuck_arm_trips_its_pid_and_the_bridge_estops_the_board_until_reset(t
           f"{answer.message}; released: {released}; e-stop sent {estop_ms:.1f} ms after the trip's latch")
     assert all(float(v) < LIMIT / 3 for v in before.values()), before
     # until 2026-12-25 the bound was |tripped - (left + TIME)| <= 30 ms: CI's clean clone of 90618ef tripped 45 ms
-    # late (its judged measurements were not recorded); here, with none skipped, -3.9 to -7.0 ms (5 runs)
+    # late (its judged measurements were not recorded); here on a 25 ms host -11.6 to +1.2 ms, 0-1 skipped (8 runs)
     assert earliest - 1e-6 <= tripped <= latest + 1e-6, (earliest - TIME, left, first, tripped, latest)
     lines = [line for line in launcher.lines if "following error:" in line]
     assert len(lines) == 1 and "[motor_1_pid]: " in lines[0] and "calling /hexa_bridge/estop" in lines[0], lines

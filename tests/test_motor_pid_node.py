@@ -6,7 +6,6 @@ following-error trip. In a container the PIDs share their input subscriptions (h
 from __future__ import annotations
 
 import time
-from contextlib import contextmanager
 
 import numpy as np
 import pytest
@@ -24,10 +23,11 @@ PERIOD = 0.005   # [s] between their stamps, the board's 200 Hz
 
 class Bench:
     """PID nodes for ``motors`` on the wall clock and a peer that publishes their inputs and records their commands,
-    on one executor of their own context.
+    on one executor of their own context (a context manager: closed on exit). It waits, up to 10 s, until the peer's
+    /joint_states and /joint_reference publishers are matched to ``readers`` readers each.
     """
 
-    def __init__(self, motors: tuple[int, ...]) -> None:
+    def __init__(self, motors: tuple[int, ...], readers: tuple[int, int] = (1, 1)) -> None:
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.nodes = [MotorPidNode(context=self.context, cli_args=["--ros-args", "-r", f"__node:=motor_{i}_pid",
@@ -45,9 +45,13 @@ class Bench:
             self.executor.add_node(n)
         deadline = time.monotonic() + 10.0
         while time.monotonic() < deadline and not (
-                self.states.get_subscription_count() and self.references.get_subscription_count()
+                self.readers()[0] >= readers[0] and self.readers()[1] >= readers[1]
                 and all(self.peer.count_publishers(names.motor_command(i)) for i in motors)):
             self.spin(0.05)
+
+    def readers(self) -> tuple[int, int]:
+        """The readers matched to the peer's /joint_states and /joint_reference publishers."""
+        return self.states.get_subscription_count(), self.references.get_subscription_count()
 
     def spin(self, seconds: float) -> None:
         end = time.monotonic() + seconds
@@ -57,20 +61,14 @@ class Bench:
     def now(self) -> float:
         return now_seconds(self.peer)
 
-    def close(self) -> None:
+    def __enter__(self) -> "Bench":
+        return self
+
+    def __exit__(self, *_exc) -> None:
         self.executor.shutdown()
         for n in (*self.nodes, self.peer):
             n.destroy_node()
         rclpy.try_shutdown(context=self.context)
-
-
-@contextmanager
-def bench(motors: tuple[int, ...]):
-    b = Bench(motors)
-    try:
-        yield b
-    finally:
-        b.close()
 
 
 def measurement(t: float) -> JointState:
@@ -85,7 +83,7 @@ def test_a_pid_that_fell_behind_commands_for_the_newest_measurement_only():
     """A reference, then BACKLOG measurements published while the PID's executor is held: once it runs again, the
     PID commands once, for the last of them (its stamp), and the motor's next measurement gets its command as usual.
     """
-    with bench((1,)) as b:
+    with Bench((1,)) as b:
         b.references.publish(reference(b.now()))
         b.spin(0.2)
         assert b.nodes[0].core.reference is not None
@@ -111,8 +109,8 @@ def test_pids_in_a_container_share_one_subscription_per_input(monkeypatch, shari
     monkeypatch.setattr(shared, "_enabled", sharing)
     monkeypatch.setattr(shared, "_shared", {})
     motors = tuple(range(1, 7))
-    with bench(motors) as b:
-        readers = (b.peer.count_subscribers(names.JOINT_STATES), b.peer.count_subscribers(names.JOINT_REFERENCE))
+    with Bench(motors, readers=(1 if sharing else 6, 6)) as b:
+        readers = b.readers()
         b.references.publish(reference(b.now()))
         b.spin(0.2)
         stamps = [b.now() + k * PERIOD for k in range(3)]
