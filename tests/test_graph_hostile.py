@@ -25,7 +25,14 @@ from hexa_cli.probe import Probe, call_trigger
 from hexa_description import load_geometry, load_motors
 from hexa_kinematics import HexaKinematics
 from hexa_msgs_py import names, qos
-from hexa_msgs_py.convert import MessageError, check_stamp, msg_to_joints, msg_to_pose, seconds_to_stamp
+from hexa_msgs_py.convert import (
+    MessageError,
+    check_stamp,
+    msg_to_joints,
+    msg_to_pose,
+    seconds_to_stamp,
+    stamp_to_seconds,
+)
 from hexa_msgs_py.node import ERROR
 
 pytestmark = [pytest.mark.slow, pytest.mark.graph]
@@ -146,6 +153,17 @@ def hostile_parameters(probe: Probe, node: str) -> list[str]:
     return accepted + changed
 
 
+DELIVERY = 0.2   # [s] a rate window ends this long before it is counted: what was stamped in it has arrived
+
+
+def stamped_rate(received: list, start: float, end: float) -> float:
+    """The messages ``received`` ((time, message) pairs) stamped in [start, end) [s, ROS time], per second: what was
+    published then and reached this observer, whenever each was delivered. (Counted by when they were received, a
+    clean clone's quiet window took 235.6 a second of the 200 Hz /joint_states: a late batch delivered in it.)
+    """
+    return sum(start <= stamp_to_seconds(m.header.stamp) < end for _, m in received) / (end - start)
+
+
 def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) -> dict:
     """Launch ``graph``; once the plate (``pose_topic``: the ground truth, or FK of the encoders) has settled at home
     (its position varied by less than ``settled_within`` [m] over the last second), watch it for ``seconds``, fuzz
@@ -172,11 +190,11 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
         out["settled"] = wait_until(settled, 60.0) is not None
         rest = plate_poses(watch.take(pose_topic)[-200:]).mean(axis=0)
         # the same window without hostile messages first: the hold's own wander, to compare the fuzzing's with
-        t_quiet = time.monotonic()
+        t_quiet, stamp_quiet = time.monotonic(), time.time()
         time.sleep(seconds)
         quiet = plate_poses([(t, m) for t, m in watch.take(pose_topic) if t >= t_quiet])
-        out["quiet_rate"] = {t: sum(1 for r, _ in observer.take(t) if r >= t_quiet) / seconds
-                             for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s] as received here
+        out["quiet_rate"] = {t: stamped_rate(observer.take(t), stamp_quiet, stamp_quiet + seconds - DELIVERY)
+                             for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s] received here
         out["quiet_drift"] = np.abs(quiet - rest).max(axis=0)
         out["sent"] = sent = dict.fromkeys(SUBSCRIBED, 0)
         t_start = time.monotonic()
@@ -197,8 +215,10 @@ def fuzz(graph, pose_topic: str, settled_within: float, seconds: float = 5.0) ->
         out["valid"] = set_kp(observer, out["kp"])
         out["kp_after"] = get_kp(observer)
         observer.clear()
+        stamp_recent = time.time()
         time.sleep(2.0)
-        out["recent"] = {t: len(observer.take(t)) / 2.0 for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s]
+        out["recent"] = {t: stamped_rate(observer.take(t), stamp_recent, stamp_recent + 2.0 - DELIVERY)
+                         for t in (names.JOINT_STATES, names.PLATE_POSE)}   # [1/s] received here
         out["alive"] = {label: p.poll() for label, p in launcher.processes.items()}
         diagnostics = [s for _, d in observer.take(names.DIAGNOSTICS) for s in d.status]
         out["counts"] = {s.name: {v.key: v.value for v in s.values} for s in diagnostics}
