@@ -279,9 +279,10 @@
   test: tests/test_bag.py::test_play_topics_and_clock
   bound: '--clock 100: ticks sorted, the first within 200 ms of the bag''s start, the last <= its end + 200 ms'
 - doc: docs/control.md
-  quote: 'learnt where the reference was at the touch: the next trial''s creep is planned in that reference'
-  test: tests/test_approach.py::test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it
-  bound: the learnt surface is the held reference at the touch, to 1e-12 m, 1.5 mm above where x_c met it
+  quote: 'the surface the guarded approach learnt where the encoders were at the touch (x_c'
+  test: tests/test_approach.py::test_a_held_axis_learns_the_surface_where_x_c_was_at_the_touch
+  bound: the learnt surface is x_c at the touch to 1e-12 m, and the same (0.1328 mm into the surface, 1e-6 m) with the
+    reference leading the plate by 0.5 or 1.5 mm
 - doc: docs/control.md
   quote: 'the normalised law gets below 0.5 N at iteration 5 (goal: within 15)'
   test: tests/test_contact_experiment.py::test_normalised_law_touches_lightly_within_15_iterations
@@ -299,14 +300,14 @@
   test: tests/test_contact_slope_obstacle.py::test_slope_is_followed_in_light_contact
   bound: max |F|, max |T|, RMS x, y within 10 %, contact within 3 %, z drop within 5 %
 - doc: docs/control.md
-  quote: '| flat 50 000 N/m | 3 mm | 0.75 | 0.279 | 1.00 | 0 | 4 | 0.51 |'
+  quote: '| flat 50 000 N/m | 3 mm | 0.57 | 0.287 | 1.00 | 0 | 10 (4) | 0.51 |'
   test: tests/test_force_path_experiment.py::test_the_force_loop_holds_a_light_touch_on_a_stiff_surface
-  bound: iteration 15 meets all four goals; final within 0.1 N of f_d on >= 10 of iterations 5-15; all goals on >= 4 of
-    them; rest <= 0.6 mm
+  bound: iteration 15 meets all four goals, its peak and final within 10 % of 0.567 N, 0.287 N; final within 0.1 N of f_d
+    on all 11 of iterations 5-15; all goals on >= 9 of them (10 measured); rest <= 0.6 mm
 - doc: docs/control.md
-  quote: while sliding max |F| 1.29 N, max |T| 0.028 N m, in contact 98 %
+  quote: while sliding max |F| 1.35 N, max |T| 0.027 N m, in contact 97.9 %
   test: tests/test_force_path_experiment.py::test_the_slope_of_fig_25_with_the_force_loop
-  bound: max |F|, |T| within 10 % of 1.286 N, 0.0282 N m, contact within 2 % of 98.1 %; the paper's 1.785 N, 0.0512 N m
+  bound: max |F|, |T| within 10 % of 1.350 N, 0.0269 N m, contact within 2 % of 97.9 %; the paper's 1.785 N, 0.0512 N m
     and 97 % met
 - doc: docs/control.md
   quote: bounds each motor's ratio within 25 % of what the tuning from Table 1's models measures, 9.2-45x
@@ -759,8 +760,9 @@
   quote: the paper's path is unchanged and stays the supervisor's default
   command: python3 -c 'from hexa_control.force_loop import ForceLoopParams; print(ForceLoopParams().force_path)'
 - doc: docs/control.md
-  quote: a trial that engaged but never touched forgets the surface (it is lower)
-  command: 'hexa experiment touch --depth 0.003 --stiffness 50000 # no test; behaviour of hexa_control/force_loop.py'
+  quote: a trial that engaged but never touched keeps the furthest x_c it reached as the surface (it lies beyond
+  test: tests/test_force_loop.py::test_a_trial_that_engaged_and_never_touched_keeps_the_surface_beyond_its_furthest_reach
+  bound: the next surface is the furthest x_c of the creep to 1e-12 m, engage_speed x 1 s (+-5 %) below the learnt one
 - doc: docs/control.md
   quote: 'after u F fell below a quarter of `touch_force`): the reference moves from where it was toward the surface'
   test: tests/test_force_loop.py::test_out_of_contact_the_wrench_is_zero_and_the_reference_approaches_the_surface_decelerating
@@ -826,22 +828,26 @@
   command: hexa launch sim with hexa_supervisor force_path motor (approach guarded, f_d set) and the PIDs' effort_input
     false, then hexa topic echo /diagnostics
 - doc: docs/control.md
-  quote: 'on the slope below, x tracks at 1.49 mm RMS (the paper''s path: 0.49 mm)'
+  quote: 'on the slope below, x tracks at 1.47 mm RMS (the paper''s path: 0.49 mm)'
   command: hexa experiment slope --force-path motor
 - doc: docs/control.md
-  quote: RMS error x 1.49 mm, y 0.18 mm; the touch before it 1.35 N
+  quote: RMS error x 1.47 mm, y 0.18 mm; the touch before
   command: hexa experiment slope --force-path motor
 - doc: docs/control.md
-  quote: Iteration 15 alone meets all four goals on 8 of the nine flat obstacles (all but 50 000 N/m at 6 mm)
+  quote: 'unfiltered 98.1 %, 100 Hz 97.9 %, 50 Hz 97.9 %, 30 Hz 97.5 %, 20 Hz 96.5 %, 10 Hz 89.7 %'
+  command: run_slope(1000.0, 1000.0, force_desired=SLOPE_FORCE, force_path='motor') with ForceLoopParams' friction_cutoff_hz
+    0, 100, 50, 30, 20, 10
+- doc: docs/control.md
+  quote: Iteration 15 alone meets all four goals on 8 of the nine flat obstacles (all but 50 000 N/m at 1 mm, one loss of
+    contact)
   command: 'hexa experiment touch --depth D --stiffness K # D in 0.001 0.003 0.006, K in 1000 5000 50000'
 - doc: docs/control.md
-  quote: the 50 000 N/m ones at 1 and 3 mm 4 times of 11 and the damped one once
-  command: hexa experiment touch --depth D --stiffness 50000; hexa experiment touch --depth 0.003 --stiffness 12000 --damping
-    300
+  quote: '82 of the 99 flat touches meet all four goals (before: 74'
+  command: 'hexa experiment touch --depth D --stiffness K # every flat row of the table'
 - doc: docs/control.md
-  quote: 'its final within 0.1 N of f_d on iterations 5-15 of every row, but for one touch: 50 000 N/m at 3 mm, iteration
-    10, 0.153 N'
-  command: 'hexa experiment touch --depth D --stiffness K # every row of the table'
+  quote: The held force is within 0.1 N of f_d on every iteration 5-15 of 50 000 N/m at 3 mm
+  test: tests/test_force_path_experiment.py::test_the_force_loop_holds_a_light_touch_on_a_stiff_surface
+  bound: final within 0.1 N of f_d on all 11 of iterations 5-15
 - doc: docs/control.md
   quote: 'f_d = 1, 2, 5 N on 50 000 N/m within 0.01 N (goal: 0.1 N or 5 %)'
   command: 'hexa experiment touch --depth 0.003 --stiffness 50000 --force-desired F # F in 1 2 5'
@@ -849,20 +855,20 @@
   quote: 'The paper''s path on the same obstacles: up to 2.6 N off'
   command: hexa experiment touch --depth D --stiffness K --force-path impedance
 - doc: docs/control.md
-  quote: Gravity (0.19 N m per arm at home) exceeds the gearbox friction (0.15 N m)
-  command: hexa experiment touch --depth 0.006 --stiffness 50000
+  quote: the reference lay 0.62-1.28 mm above the plate at the touch
+  command: run_touch(TouchTask(environment=below_tool(0.003, stiffness=50000.0))), the trace at each first true contact
 - doc: docs/control.md
-  quote: 50 000 N/m, 6 mm it met the surface at 8-10 mm/s while the reference crept at 0.6 mm/s
-  command: hexa experiment touch --depth 0.006 --stiffness 50000
+  quote: the plate overshot the reference by 1.3 mm and stuck 0.46 mm above the surface
+  command: run_touch(TouchTask(environment=below_tool(0.006, stiffness=50000.0), iterations=3)), the trace of iteration 3
 - doc: docs/control.md
-  quote: the reference creeps at the touch and the knock falls to 1.1-2.5 N
-  command: hexa experiment touch --depth 0.006 --stiffness 50000
+  quote: meeting the surface at 1.1-3.2 mm/s (true speed) against the reference's 0.3 mm/s
+  command: run_touch(TouchTask(environment=below_tool(0.006, stiffness=50000.0))), the true plate speed at each first contact
 - doc: docs/control.md
-  quote: so it bounces (6-38 losses a trial) and a touch is 1.2-6.5 N
+  quote: unfiltered 31 of 66, 20 Hz 41, 50 Hz 38
+  command: 'hexa experiment touch --depth D --stiffness K # the six stiff rows, ForceLoopParams friction_cutoff_hz 0, 20, 50'
+- doc: docs/control.md
+  quote: (43 losses at iteration 15) and a touch is 0.8-2.4 N
   command: hexa experiment touch --depth 0.003 --stiffness 200000
-- doc: docs/control.md
-  quote: '1 and 3 mm: 1-11 losses on 7 of iterations 5-15'
-  command: 'hexa experiment touch --depth D --stiffness 50000 # D in 0.001 0.003'
 - doc: docs/control.md
   quote: 'the plate rests 0.37-0.51 mm from x_d (x_c): off contact x_r = x_d on this path'
   test: tests/test_force_path_experiment.py::test_the_force_loop_holds_a_light_touch_on_a_stiff_surface

@@ -180,13 +180,13 @@ def test_a_live_f_d_guards_the_axes_it_names():
     assert core.approach.direction[2] == 1.0
 
 
-def test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it():
-    """Under the motor force path another loop holds the axis's reference (``hold``). The plate here leads that
-    reference by 1.5 mm (it falls through the gearboxes' play ahead of it: docs/control.md, the force path's
-    knock), so x_c meets the surface while the reference is 1.5 mm above it: the learnt surface is the reference
-    then, with no lag correction, so that the next trial's creep is planned in the coordinates it runs in.
+@pytest.mark.parametrize("lead", [0.0005, 0.0015])
+def test_a_held_axis_learns_the_surface_where_x_c_was_at_the_touch(lead):
+    """Under the motor force path another loop holds the axis's reference (``hold``). The plate leads that reference
+    by what the gearboxes' play and the motors' counts leave under gravity, which changes from trial to trial
+    (measured 0.6-1.3 mm, docs/control.md): the reference at the touch spreads with it, x_c does not. So a held axis
+    learns the surface where x_c was at the touch (the force loop plans its creep on x_c's height).
     """
-    lead = 0.0015
     approach = GuardedApproach(ApproachParams(approach="guarded", approach_lag=0.05), Z, UP)
     approach.begin_trial()
     at_touch = None
@@ -197,10 +197,10 @@ def test_a_held_axis_learns_the_surface_in_its_reference_not_where_x_c_met_it():
         hold[2] = z
         approach.step(np.full(6, -0.006) * UP, plate * UP, force * UP, DT, hold=hold)
         if at_touch is None and approach.touched[2]:
-            at_touch = z
+            at_touch = plate
     log = approach.end_trial()
     assert at_touch is not None
-    assert log.surface[2] == pytest.approx(at_touch, abs=1e-12)   # the reference at the touch, no lag added
-    # 1.5 mm above where x_c met the surface, less the 0.13 mm that 0.2 N (touch_force) compresses it and the
-    # force's low-pass (touch_cutoff_hz) take at 0.6 mm/s: measured -1.6328 mm
-    assert log.surface[2] == pytest.approx(SURFACE + lead - 0.1328e-3, abs=1e-6)
+    assert log.surface[2] == pytest.approx(at_touch, abs=1e-12)   # x_c at the touch, no lag added
+    # whatever the lead: below the surface by the 0.13 mm that 0.2 N (touch_force) compresses it and the force's
+    # low-pass (touch_cutoff_hz) take at 0.6 mm/s (measured -0.1328 mm at both leads)
+    assert log.surface[2] == pytest.approx(SURFACE - 0.1328e-3, abs=1e-6)

@@ -70,10 +70,13 @@ def test_out_of_contact_the_wrench_is_zero_and_the_reference_approaches_the_surf
     assert loop.friction()[2] == pytest.approx(-p.approach_compensation)   # toward the surface: down
     surface = np.full(6, -0.005)
     heights = []
-    for _ in range(400):
-        loop.step(Z, np.zeros(6), 0.2, UP, surface, np.where(Z, 0.3, 0.0), np.zeros(6), DT)
+    current = np.zeros(6)
+    for _ in range(800):   # the position loops carry the plate: x_c is the last reference
+        loop.step(Z, np.zeros(6), 0.2, UP, surface, np.where(Z, 0.3, 0.0), current, DT)
         heights.append(loop.follow[2] - surface[2])
+        current = loop.follow.copy()
     speed = -np.diff(heights) / DT
+    # the speed is planned on x_c's height above the surface (the reference's of the step before)
     assert speed[0] == pytest.approx(np.sqrt(2 * p.engage_deceleration * (heights[0] - p.creep_height)), rel=0.02)
     assert speed[-1] == pytest.approx(p.engage_speed) and heights[-1] < p.creep_height
 
@@ -272,3 +275,35 @@ def test_the_integral_holds_while_an_effort_acts_and_no_effort_acts_while_holdin
     ctrl.set_effort(0.1, t)
     ctrl.step(t, 0.1, t)
     assert ctrl.status.startswith("reference timed out") and ctrl.effort_voltage == 0.0
+
+
+def test_a_trial_that_engaged_and_never_touched_keeps_the_surface_beyond_its_furthest_reach():
+    """A slow creep can run out of trial time before it touches. The surface then lies beyond the furthest x_c
+    reached while engaged: that is the next trial's surface (forgetting it, the next trial came down at full speed
+    and knocked at 9-12 N: docs/control.md).
+    """
+    runtime, kin = motor_runtime()
+    home = kin.geometry.home_pose
+    core = runtime.core
+    runtime.start_trial(0.0)
+    t = touch(runtime, home, 0.5, 100)   # trial 1 touches with x_c at home
+    runtime.stop_trial(t)
+    learnt = core.admittance.to_task(home)[2]
+    assert core.approach.surface[2] == pytest.approx(learnt, abs=1e-12)
+    runtime.start_trial(t)
+    x_c, reached = home.copy(), []
+    for k in range(201):   # trial 2 from rest at home: 1 s of creep, the plate carried exactly, no contact
+        t += DT
+        runtime.set_desired(home + np.array([0, 0, -0.01 if k else 0.0, 0, 0, 0]), t)
+        runtime.set_current(x_c, t)
+        runtime.set_wrench(np.zeros(6), t)
+        x_r = runtime.step(t, t)
+        reached.append(core.admittance.to_task(x_c)[2])
+        x_c = x_r.copy()
+    assert core.force_loop.engaged[2] and not core.force_loop.contact[2]
+    runtime.stop_trial(t)
+    assert np.isnan(core.approach_log.touch_reference[2])   # no touch
+    assert core.approach.surface[2] == pytest.approx(min(reached), abs=1e-12)
+    assert core.gain_log.reach[2] == core.approach.surface[2]
+    # it crept at engage_speed below the learnt surface (x_c started at it): 1 s at 0.3 mm/s
+    assert learnt - core.approach.surface[2] == pytest.approx(core.force_loop.params.engage_speed * 1.0, rel=0.05)

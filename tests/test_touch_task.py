@@ -79,11 +79,13 @@ def test_the_touch_command_writes_a_record_per_iteration(tmp_path):
     assert set(records[0]) >= {"iteration", "damping", "stiffness", "peak_force", "final_force",
                                 "contact_share_final", "contact_losses", "peak_force_ft"}
     # the first trial knows no surface: it meets the stiff obstacle at x_d's speed and knocks well above f_d; the
-    # second creeps to the surface it learnt and stays on it through the last second. Measured (2026-12-24, the
-    # force path): peaks 2.767 and 0.669 N, finals 0.285 and 0.288 N, in contact 100 % of both last seconds
-    assert_measured("peaks [N]", [r["peak_force"] for r in records], [2.767, 0.669])
-    assert_measured("finals [N]", [r["final_force"] for r in records], [0.285, 0.288])
-    assert [r["contact_share_final"] for r in records] == [1.0, 1.0]
+    # second creeps to the surface it learnt (where x_c was at that fast touch: 0.45 mm above where x_c is at a
+    # creeping one) at 0.3 mm/s, touches at 3.6 s of 4.5 and is still pressing toward f_d at the end. Measured
+    # (2026-12-25; before, at 0.6 mm/s and the surface learnt in the reference: peaks 2.767 and 0.669 N, finals
+    # 0.285 and 0.288 N, in contact 100 % of both last seconds)
+    assert_measured("peaks [N]", [r["peak_force"] for r in records], [2.767, 0.609])
+    assert_measured("finals [N]", [r["final_force"] for r in records], [0.269, 0.190])
+    assert_measured("contact shares", [r["contact_share_final"] for r in records], [1.0, 0.905], rel=0.01)
     assert [r["contact_losses"] for r in records] == [0, 0]
     # the same task from Python gives the same records
     python = run_touch(TouchTask(environment=Environment(kind="flat", height=-0.339, stiffness=20000.0), iterations=2))

@@ -135,9 +135,9 @@ class GuardedApproach:
              hold: np.ndarray | None = None) -> np.ndarray:
         """The reference of this step (task frame) for x_d, x_c and the force on the plate ``force`` (task frame, 6).
         ``hold`` (6, NaN elsewhere): the reference of the axes another loop holds (the motor force path): it is the
-        approach's reference there, a touch included (learnt where that reference was at the touch, without the lag
-        correction: the plate falls through the gearboxes' play ahead of it, and the next trial's creep is planned
-        in the same reference: OUR CHOICE, measured in docs/control.md).
+        approach's reference there, a touch included. Given, every touch is learnt where x_c was (the plate falls
+        through the gearboxes' play ahead of the reference, by 0.6-1.3 mm from trial to trial, and the force loop
+        plans its creep on x_c's height: OUR CHOICE, measured in docs/control.md).
         """
         if self.reference is None:
             self.reference = desired.copy()
@@ -164,11 +164,15 @@ class GuardedApproach:
         if touch.any():
             closing = -u * (ref - previous) / dt   # the speed toward the surface at the touch [m/s]
             first = touch & np.isnan(self._touch_reference)
-            self._touch_reference[first] = ref[first]
+            # under the other loop (``hold`` given) the surface is learnt where the encoders were (x_c): the plate
+            # under gravity sits within a count of each motor's reference, so the reference at the touch spreads by
+            # 0.6 mm over trials and x_c by one count (OUR CHOICE, measured in docs/control.md)
+            at_current = hold is not None
+            self._touch_reference[first] = (current if at_current else ref)[first]
             self._touch_speed[first] = closing[first]
-            # the lag of the position loops behind a moving reference puts the surface above it; a held axis's
-            # reference is the other loop's, learnt as it is (hexa_control.force_loop: its creep's speed)
-            self._lag_speed[first] = np.where(other, 0.0, np.abs(closing))[first]
+            # the lag of the position loops behind a moving reference puts the surface above the reference at the
+            # touch; x_c is where the plate was
+            self._lag_speed[first] = 0.0 if at_current else np.abs(closing)[first]
             self._held[touch] = ref[touch] + u[touch] * np.abs(closing[touch]) * p.approach_lag
             stop = touch & ~other
             ref[stop] = current[stop]   # stop where the plate is: the motors hold their encoder counts

@@ -10,15 +10,18 @@ the surface:
 
 * out of contact (before the touch, or after the low-passed force fell below LIFT_OFF ``touch_force``: a lift-off),
   the reference of the axis moves from x_c toward the learnt surface, decelerating at ``engage_deceleration`` to
-  ``engage_speed`` at ``creep_height`` above it, carried by the position loops (their integrals held, below) and
-  the friction compensation toward the surface: a slow last approach, where the loops' integrals would charge
-  through the friction band and slip a count; w is 0;
+  ``engage_speed`` at ``creep_height`` above it (heights of x_c: the surface of these axes is learnt where the
+  encoders were at the touch), carried by the position loops (their integrals held, below) and the friction
+  compensation toward the surface: a slow last approach, where the loops' integrals would charge through the
+  friction band and slip a count; w is 0. A trial that engaged and never touched hands on x_c's furthest reach
+  (:attr:`GainLog.reach`) as the surface: it lies beyond;
 * in contact (the low-passed force above ``touch_force``: the approach's touch), the force error f_e = f_d - f_a
   (task frame, eq. 25's) drives a PI law on the wrench the motors add to the plate, w = -(k_p f_e + k_i int f_e
   dt), clamped to ``force_limit`` (the integral stops there: anti-windup) and rate limited to ``force_rate``;
 * the wrench becomes a torque per arm through the Jacobian's transpose, tau = J^T w with J the plate twist per
   arm rate (J_x^-1 diag(J_theta), hexa_kinematics), plus a Coulomb friction compensation
-  tau_c,i tanh(f_e / ``friction_band``) sign((J^T u)_i) in the direction the error asks the arm to move
+  tau_c,i tanh(f_e / ``friction_band``) sign((J^T u)_i) in the direction the error asks the arm to move (f_e
+  low-passed at ``friction_cutoff_hz``: the raw F/T noise flipped it, shaking a stiff contact off)
   (``friction_compensation`` x motors.yaml's gearbox friction: the sysid's Coulomb voltage is 0.31-0.35 V of the
   0.36 V it models); before the touch ``approach_compensation`` toward the surface;
 * the position loops must not fight it: on the touched axes the reference follows x_c (FK of the encoders)
@@ -63,14 +66,17 @@ class ForceLoopParams:
     force_rate: float = spec(200.0, "motor path: |dw/dt| per axis at most [N/s]", low=0.1, high=1e5)
     friction_compensation: float = spec(0.95, "motor path: Coulomb compensation in contact, share of motors.yaml's "
                                               "gearbox friction torque", low=0.0, high=2.0)
-    approach_compensation: float = spec(1.0, "motor path: ... out of contact, toward the surface", low=0.0,
+    approach_compensation: float = spec(0.8, "motor path: ... out of contact, toward the surface", low=0.0,
                                         high=2.0)
+    friction_cutoff_hz: float = spec(50.0, "motor path: in contact the compensation's direction follows f_e "
+                                           "low-passed at this [Hz] (0: unfiltered; the F/T noise flipped it)",
+                                     low=0.0, high=1000.0)
     friction_band: float = spec(0.2, "motor path: the compensation's tanh width in the force error [N]", low=1e-3,
                                 high=50.0)
     engage_margin: float = spec(3e-3, "motor path: engage this far above the learnt surface [m] (the surface is "
                                          "learnt in the reference, which the plate leads by 1-2 mm while it comes "
                                          "down: the gearboxes' play under gravity)", low=0.0, high=0.05)
-    engage_speed: float = spec(6e-4, "motor path: engaged before the touch, the reference moves toward the surface "
+    engage_speed: float = spec(3e-4, "motor path: engaged before the touch, the reference moves toward the surface "
                                      "at least this fast [m/s] ...", low=1e-6, high=0.05)
     engage_deceleration: float = spec(0.02, "... decelerating at this [m/s^2] to engage_speed ...", low=1e-4,
                                       high=10.0)
@@ -94,13 +100,15 @@ class ForceLoopParams:
 @dataclass(frozen=True)
 class GainLog:
     """What a trial taught the force loop (task frame, 6): k_i it ran with and the next [1/s], the lift-offs, the
-    force error settled at the trial's end [N] (NaN: no contact).
+    force error settled at the trial's end [N] (NaN: no contact), and ``reach``: the reference furthest toward the
+    surface while engaged out of contact [m] (NaN: never engaged out of contact).
     """
 
     gain: np.ndarray
     next_gain: np.ndarray
     lift_offs: np.ndarray
     settled_error: np.ndarray
+    reach: np.ndarray
 
 
 class ForceLoop:
@@ -125,6 +133,7 @@ class ForceLoop:
         self.engaged = np.zeros(6, dtype=bool)
         self.contact = np.zeros(6, dtype=bool)
         self._drive = np.zeros(6)   # the error the compensation's direction follows, in bands
+        self._error = np.zeros(6)   # f_e, low-passed at friction_cutoff_hz [N]
         self._compensation = np.zeros(6)
 
     @property
@@ -152,6 +161,7 @@ class ForceLoop:
     def begin_trial(self) -> None:
         self._lift_offs = np.zeros(6, dtype=int)
         self._settled = np.full(6, np.nan)
+        self._reach = np.full(6, np.nan)   # x_c furthest toward the surface, engaged out of contact [m]
 
     def end_trial(self) -> GainLog:
         """Learn k_i from the trial (axes without contact keep theirs) and start the next."""
@@ -161,7 +171,7 @@ class ForceLoop:
         seen = ~np.isnan(self._settled)
         nxt = np.where(seen & p.learn_gain, np.clip(self.gain * factor, low, high), self.gain)
         log = GainLog(gain=self.gain.copy(), next_gain=nxt, lift_offs=self._lift_offs.copy(),
-                      settled_error=self._settled.copy())
+                      settled_error=self._settled.copy(), reach=self._reach.copy())
         self.gain = nxt
         self.begin_trial()
         return log
@@ -202,14 +212,19 @@ class ForceLoop:
             self.follow = current.copy()
         self.follow[started] = (current if start is None else start)[started]
         alpha = 1.0 - math.exp(-2.0 * math.pi * p.reference_cutoff_hz * dt)
-        height = np.nan_to_num(direction * (self.follow - surface), nan=0.0)
+        height = np.nan_to_num(direction * (current - surface), nan=0.0)   # x_c's: the surface is learnt in x_c
         speed = np.sqrt(2.0 * p.engage_deceleration * np.maximum(height - p.creep_height, 0.0))
         ramp = self.follow - direction * np.maximum(speed, p.engage_speed) * dt
         if desired is not None:   # no further toward the surface than the task asks
             ramp = np.where(direction * (ramp - desired) < 0.0, desired, ramp)
         self.follow = np.where(touched, self.follow + alpha * (current - self.follow), np.where(engaged, ramp, current))
+        creeping = engaged & ~touched
+        further = creeping & ~(direction * (current - self._reach) >= 0.0)   # NaN: the first
+        self._reach[further] = current[further]
         # the compensation's direction: in contact the error's, out of it toward the surface
-        self._drive = np.where(touched, force_error / p.friction_band, _FULL * direction)
+        gamma = 1.0 - math.exp(-2.0 * math.pi * p.friction_cutoff_hz * dt) if p.friction_cutoff_hz else 1.0
+        self._error = np.where(was, self._error + gamma * (force_error - self._error), force_error)
+        self._drive = np.where(touched, self._error / p.friction_band, _FULL * direction)
         self._compensation = np.where(touched, p.friction_compensation, p.approach_compensation)
         self.integral = np.where(touched, np.clip(self.integral + self.gain * force_error * dt, -p.force_limit,
                                                   p.force_limit), 0.0)

@@ -264,10 +264,13 @@ class HybridSupervisor:
         log = self.learning.end_trial() if self.params.learning else None
         if self.params.learning and self.approach.active:
             self.approach_log = self.approach.end_trial()
-            if self.force_loop.motor:   # no touch in the trial (engaged near it, or not): learn the surface afresh
+            if self.force_loop.motor:
+                # no touch in the trial: the surface lies beyond the furthest the creep reached (OUR CHOICE: a creep
+                # that ran out of time keeps what it learnt, measured in docs/control.md); never engaged, it is
+                # learnt afresh
                 missed = self.approach.guarded & np.isnan(self.approach_log.touch_reference)
-                self.approach.surface[missed] = np.nan
                 self.gain_log = self.force_loop.end_trial()
+                self.approach.surface[missed] = self.gain_log.reach[missed]
             lifted = self.approach_log.lifted
             if lifted.any():   # the held force lifted the plate off: a stiffer impedance (zeta kept) next time
                 self.learning.stiffen(lifted, 2.0)
