@@ -864,6 +864,14 @@
   quote: meeting the surface at 1.1-3.2 mm/s (true speed) against the reference's 0.3 mm/s
   command: run_touch(TouchTask(environment=below_tool(0.006, stiffness=50000.0))), the true plate speed at each first contact
 - doc: docs/control.md
+  quote: An engaged axis now stays so while x_d holds still, and leaves when x_d retreats
+  test: tests/test_force_loop.py::test_an_engaged_axis_stays_engaged_while_a_50_hz_x_d_holds_still_between_its_steps
+  bound: x_d at 50 Hz to 200 Hz steps, down at 5 mm/s - engaged on every step from the first (54 of them were not), the
+    reference < 2 mm down after 2 s; 8 steps of retreat - disengaged
+- doc: docs/control.md
+  quote: the final within 0.1 N of f_d on 5 and 6 of 15 iterations (in process all 15)
+  command: hexa experiment touch --depth 0.003 --stiffness 50000 --graph hw
+- doc: docs/control.md
   quote: unfiltered 31 of 66, 20 Hz 41, 50 Hz 38
   command: 'hexa experiment touch --depth D --stiffness K # the six stiff rows, ForceLoopParams friction_cutoff_hz 0, 20, 50'
 - doc: docs/control.md

@@ -277,17 +277,25 @@ def test_the_integral_holds_while_an_effort_acts_and_no_effort_acts_while_holdin
     assert ctrl.status.startswith("reference timed out") and ctrl.effort_voltage == 0.0
 
 
+def after_a_touch_at_home() -> tuple[SupervisorRuntime, np.ndarray, float]:
+    """A motor-path supervisor after one learning trial that touched with x_c at home (the surface learnt there):
+    the runtime, the home pose and the trial's last stamp [s].
+    """
+    runtime, kin = motor_runtime()
+    home = kin.geometry.home_pose
+    runtime.start_trial(0.0)
+    t = touch(runtime, home, 0.5, 100)
+    runtime.stop_trial(t)
+    return runtime, home, t
+
+
 def test_a_trial_that_engaged_and_never_touched_keeps_the_surface_beyond_its_furthest_reach():
     """A slow creep can run out of trial time before it touches. The surface then lies beyond the furthest x_c
     reached while engaged: that is the next trial's surface (forgetting it, the next trial came down at full speed
     and knocked at 9-12 N: docs/control.md).
     """
-    runtime, kin = motor_runtime()
-    home = kin.geometry.home_pose
+    runtime, home, t = after_a_touch_at_home()
     core = runtime.core
-    runtime.start_trial(0.0)
-    t = touch(runtime, home, 0.5, 100)   # trial 1 touches with x_c at home
-    runtime.stop_trial(t)
     learnt = core.admittance.to_task(home)[2]
     assert core.approach.surface[2] == pytest.approx(learnt, abs=1e-12)
     runtime.start_trial(t)
@@ -307,3 +315,34 @@ def test_a_trial_that_engaged_and_never_touched_keeps_the_surface_beyond_its_fur
     assert core.gain_log.reach[2] == core.approach.surface[2]
     # it crept at engage_speed below the learnt surface (x_c started at it): 1 s at 0.3 mm/s
     assert learnt - core.approach.surface[2] == pytest.approx(core.force_loop.params.engage_speed * 1.0, rel=0.05)
+
+
+def test_an_engaged_axis_stays_engaged_while_a_50_hz_x_d_holds_still_between_its_steps():
+    """On the wall clock x_d comes at 50 Hz (the trajectory node) to a 200 Hz supervisor. The creep's reference
+    catches up with a held x_d between two of its steps; the axis must stay engaged then (it was not: the creep
+    restarted each x_d step from the approach's reference and the plate met the surface at x_d's speed, 4-9 N through
+    the hw graph), and leave only when x_d retreats.
+    """
+    runtime, home, t = after_a_touch_at_home()
+    core = runtime.core
+    runtime.start_trial(t)
+    x_c, engaged = home.copy(), []
+    for k in range(400):   # 2 s: x_d 2 mm above the surface, then down at 5 mm/s, updated every 4th step
+        t += DT
+        z = 0.002 - 0.005 * (k // 4) * 4 * DT
+        runtime.set_desired(home + np.array([0, 0, max(z, -0.01), 0, 0, 0]), t)
+        runtime.set_current(x_c, t)
+        runtime.set_wrench(np.zeros(6), t)
+        x_c = runtime.step(t, t).copy()
+        engaged.append(bool(core.force_loop.engaged[2]))
+    first = engaged.index(True)
+    assert all(engaged[first:]), engaged[first:].count(False)
+    # within the creep the reference moved at the creep's speed, not x_d's 5 mm/s
+    assert home[2] - x_c[2] < 0.002
+    for _ in range(8):   # x_d retreats: disengaged
+        t += DT
+        runtime.set_desired(home + np.array([0, 0, 0.005, 0, 0, 0]), t)
+        runtime.set_current(x_c, t)
+        runtime.set_wrench(np.zeros(6), t)
+        x_c = runtime.step(t, t).copy()
+    assert not core.force_loop.engaged[2]

@@ -102,6 +102,7 @@ class GuardedApproach:
         self.touched = np.zeros(6, dtype=bool)
         self.height = np.full(6, np.nan)   # the last reference above the learnt surface [m] (NaN: none learnt)
         self.pressing = np.zeros(6, dtype=bool)   # x_d asks for a move toward the surface from the last reference
+        self.retreating = np.zeros(6, dtype=bool)   # ... away from it
         self._held = np.full(6, np.nan)   # the reference at the touch that holds the axis, and the lag correction
         self._force = np.zeros(6)
         self.begin_trial()
@@ -129,6 +130,7 @@ class GuardedApproach:
         self.touched[:] = False
         self.height[:] = np.nan
         self.pressing[:] = False
+        self.retreating[:] = False
         self._force[:] = 0.0
 
     def step(self, desired: np.ndarray, current: np.ndarray, force: np.ndarray, dt: float,
@@ -151,7 +153,7 @@ class GuardedApproach:
         height = u * (previous - self.surface)
         allowed = np.where(np.isnan(height), np.inf, np.maximum(height - self.margin, 0.0) + self.speed * dt)
         free = g & ~self.touched
-        self.height, self.pressing = height, toward > 0.0
+        self.height, self.pressing, self.retreating = height, toward > 0.0, toward < 0.0
         limited = free & (toward > allowed)
         ref[limited] = previous[limited] - u[limited] * allowed[limited]
         held = g & self.touched

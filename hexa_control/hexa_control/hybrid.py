@@ -193,7 +193,10 @@ class HybridSupervisor:
                 # near: within engage_margin of the learnt surface (the approach's state of the last step); not
                 # while x_d retreats (the held force would count as a new touch and keep the plate down)
                 near = approach.height <= loop.engage_height(approach.reference, approach.direction, dt)
-                engaged = approach.guarded & (approach.touched | near) & approach.pressing
+                # engaged, an axis stays so while x_d holds still at its reference: a wall-clock x_d comes at 50 Hz
+                # to a 200 Hz supervisor, and the creep's reference caught up with it between two
+                pressing = approach.pressing | (loop.engaged & ~approach.retreating)
+                engaged = approach.guarded & (approach.touched | near) & pressing
                 wrench = loop.step(engaged, approach.pressed, approach.params.touch_force, approach.direction,
                                    approach.surface, self.force_error, current, dt, approach.reference, task)
                 hold = np.where(engaged, loop.follow, np.nan)
