@@ -73,8 +73,8 @@ class ApproachParams:
 @dataclass(frozen=True)
 class ApproachLog:
     """What a trial taught the approach (task frame, 6-vectors, NaN where unknown): the reference a_t at the touch
-    [m], its speed toward the surface then [m/s], the low-passed peak after it [N]; the surface, margin and
-    approach speed for the next trial [m, m, m/s].
+    [m] (under the motor force path x_c then), its speed toward the surface then [m/s], the low-passed peak after
+    it [N]; the surface, margin and approach speed for the next trial [m, m, m/s].
     """
 
     touch_reference: np.ndarray

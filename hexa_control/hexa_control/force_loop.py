@@ -73,8 +73,8 @@ class ForceLoopParams:
                                      low=0.0, high=1000.0)
     friction_band: float = spec(0.2, "motor path: the compensation's tanh width in the force error [N]", low=1e-3,
                                 high=50.0)
-    engage_margin: float = spec(3e-3, "motor path: engage this far above the learnt surface [m] (the surface is "
-                                         "learnt in the reference, which the plate leads by 1-2 mm while it comes "
+    engage_margin: float = spec(3e-3, "motor path: engage when the reference comes this far above the learnt "
+                                         "surface [m] (the plate leads the reference by 1-2 mm while it comes "
                                          "down: the gearboxes' play under gravity)", low=0.0, high=0.05)
     engage_speed: float = spec(3e-4, "motor path: engaged before the touch, the reference moves toward the surface "
                                      "at least this fast [m/s] ...", low=1e-6, high=0.05)
@@ -100,8 +100,8 @@ class ForceLoopParams:
 @dataclass(frozen=True)
 class GainLog:
     """What a trial taught the force loop (task frame, 6): k_i it ran with and the next [1/s], the lift-offs, the
-    force error settled at the trial's end [N] (NaN: no contact), and ``reach``: the reference furthest toward the
-    surface while engaged out of contact [m] (NaN: never engaged out of contact).
+    force error settled at the trial's end [N] (NaN: no contact), and ``reach``: x_c furthest toward the surface
+    while engaged out of contact [m] (NaN: never engaged out of contact).
     """
 
     gain: np.ndarray

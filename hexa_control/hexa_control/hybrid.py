@@ -193,8 +193,8 @@ class HybridSupervisor:
                 # near: within engage_margin of the learnt surface (the approach's state of the last step); not
                 # while x_d retreats (the held force would count as a new touch and keep the plate down)
                 near = approach.height <= loop.engage_height(approach.reference, approach.direction, dt)
-                # engaged, an axis stays so while x_d holds still at its reference: a wall-clock x_d comes at 50 Hz
-                # to a 200 Hz supervisor, and the creep's reference caught up with it between two
+                # engaged, an axis stays so while x_d holds still: on the wall clock x_d comes at 50 Hz to a 200 Hz
+                # supervisor, and the creep's reference can catch up with it between two x_d messages
                 pressing = approach.pressing | (loop.engaged & ~approach.retreating)
                 engaged = approach.guarded & (approach.touched | near) & pressing
                 wrench = loop.step(engaged, approach.pressed, approach.params.touch_force, approach.direction,
