@@ -79,6 +79,7 @@ bench: setup
 	$(PY) bench/bench_panel.py
 	$(PY) bench/bench_lockstep.py
 	$(PY) bench/bench_bridge.py
+	$(PY) bench/bench_sweep.py
 	$(PY) bench/bench_firmware.py
 
 # The firmware's ARM images (the HT32F175x's and QEMU's) and their flash and RAM (hexa_firmware/Makefile)

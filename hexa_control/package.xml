@@ -31,6 +31,9 @@
   <test_depend>hexa_hw_emulators</test_depend>
   <test_depend>hexa_panel</test_depend>
   <test_depend>python3-matplotlib</test_depend>
+  <!-- hexa sweep (hexa_control.experiments.sweep): Ray runs the cells, Parquet holds them; Ray and pyarrow from
+       pip, pinned in requirements.txt (no rosdep keys) -->
+  <test_depend>python3-pandas</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

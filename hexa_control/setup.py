@@ -21,6 +21,7 @@ setup(
                                     "hybrid_supervisor_node = hexa_control.nodes.hybrid_supervisor_node:main"],
                   "hexa.commands": ["experiment = hexa_control.cli.experiment",
                                     "report = hexa_control.cli.report",
+                                    "sweep = hexa_control.cli.sweep",
                                     "sysid = hexa_control.cli.sysid",
                                     "tune = hexa_control.cli.tune"]},
 )

@@ -3254,3 +3254,75 @@
   quote: when these tables are not the ones the list generates (`make docs`)
   test: tests/test_claims.py::test_the_claims_tables_are_generated_from_the_list
   bound: both generated blocks of docs/testing.md equal render(load()) and render_measured(load())
+- doc: docs/cli.md
+  quote: records and a per-cell summary in Parquet; run again, it resumes
+  test: tests/test_sweep_ray.py::test_a_sweep_killed_mid_run_resumes_where_it_stopped_with_the_same_records
+  bound: a sweep SIGKILLed after its first cell, run again with the same command, runs only the cells not held; every cell once,
+    records equal to a serial loop over run_cell
+- doc: docs/cli.md
+  quote: the robot's options vary the simulated robot, not told to the controller
+  test: tests/test_sweep.py::test_the_robot_variant_reaches_the_plant_and_its_range_is_the_plants
+  bound: motor spread, friction, backlash, F/T noise scale and seed reach the plant node's parameters unchanged; a spread of
+    0.5 is refused with the plant's range [0.0, 0.3]
+- doc: docs/sweep.md
+  quote: An unknown axis, a value of the wrong type, a value given twice, `LO >= HI`
+  test: tests/test_sweep.py::test_a_bad_axis_is_refused_saying_what_is_allowed
+  bound: each of 8 bad axes is a ValueError whose message says what is wrong and, for an unknown name, what is allowed
+- doc: docs/sweep.md
+  quote: stop the command before any cell runs, with exit code 2 and what is allowed
+  test: tests/test_sweep.py::test_the_command_refuses_a_cell_its_task_refuses_before_any_runs
+  bound: --grid stiffness=5000,3 exits 2 naming the plant's [10, 1e7] N/m and writes no file; --workers 0 exits 2
+- doc: docs/sweep.md
+  quote: '`--repeats R` runs each cell R times, repeat r on seed `--seed + r`'
+  test: tests/test_sweep.py::test_cells_are_the_grid_times_the_sample_times_the_repeats_each_repeat_on_its_own_seed
+  bound: 2 x 3 grid x 2 samples x 2 repeats = 24 cells, repeat 0 on seed 7 and 1 on 8; the sample is the seed's (the same drawn
+    again, another on seed 8), within its range
+- doc: docs/sweep.md
+  quote: A cell that raises is recorded as failed, with its error, and the sweep goes on.
+  test: tests/test_sweep_ray.py::test_a_local_sweep_equals_the_serial_loop_bit_for_bit_and_goes_on_past_a_cell_that_raises
+  bound: a 5-cell sweep on a local Ray with one cell the plant refuses (3 N/m) runs all 5, 1 failed with the plant's message; the
+    other 4 cells' records equal a serial loop over run_cell, bit for bit
+- doc: docs/sweep.md
+  quote: a cell converges at the first iteration from which all four hold to the last
+  test: tests/test_sweep.py::test_a_cell_converges_at_the_first_iteration_from_which_all_four_goals_held_to_the_last
+  bound: goals met on iterations 2, 4, 5 -> converged at 4; on all -> 1; not on the last -> not converged; a failed cell -> failed,
+    its error kept
+- doc: docs/sweep.md
+  quote: Run again with the same command, a sweep runs only the cells its files do not hold
+  test: tests/test_sweep_ray.py::test_a_sweep_killed_mid_run_resumes_where_it_stopped_with_the_same_records
+  bound: SIGKILLed (with its local Ray) after its first cell, the sweep run again runs only the others; every cell once; records
+    equal to a serial loop over run_cell
+- doc: docs/sweep.md
+  quote: (a part written twice, by a retried task, is kept once)
+  test: tests/test_sweep.py::test_a_resumed_sweep_runs_only_what_its_files_do_not_hold_and_writes_each_cell_once
+  bound: a cell's part written twice gives one row per iteration; the out file in the sweep's order; a sweep with one more cell
+    pointed at the finished file runs only the new one
+- doc: docs/sweep.md
+  quote: over repeats, the median iteration of those that converged
+  test: tests/test_sweep.py::test_the_map_takes_the_median_iteration_over_the_repeats_that_converged
+  bound: repeats converging at 2 and 4 and one not -> 3.0, share 2/3
+- doc: docs/sweep.md
+  quote: checks that every cell is there exactly once, with records equal to a serial loop over `run_touch`
+  test: tests/test_sweep_ray.py::test_a_cluster_that_loses_its_second_node_mid_sweep_keeps_every_cell_once_and_unchanged
+  bound: a head and a second node by ray start on loopback; the second SIGKILLed after the first cell is written, before the last;
+    4 cells, each once, records equal to a serial loop over run_cell
+- doc: docs/sweep.md
+  quote: 'takes 0.22-0.25 s against 40-60 s for a 15-iteration cell, 0.5 %'
+  command: "python -c 'from hexa_control.experiments.closed_loop import ClosedLoop; ...' (ClosedLoop.of of a touch task, timed 3 times)"
+- doc: docs/sweep.md
+  quote: (Ray 246 MB, pyarrow 190 MB, pandas 85 MB)
+  command: du -sh .venv/lib/python3.11/site-packages/{ray,pandas,pyarrow}
+- doc: docs/sweep.md
+  quote: '`make demo` runs a 12-cell sweep'
+  command: make demo
+- doc: docs/sweep.md
+  quote: 711.8 s, Ray's start included
+  command: python bench/bench_sweep.py
+- doc: docs/sweep.md
+  quote: '**equal to the serial loop''s, bit for bit** (every column but the timing ones)'
+  test: tests/test_sweep_ray.py::test_a_local_sweep_equals_the_serial_loop_bit_for_bit_and_goes_on_past_a_cell_that_raises
+  bound: 4 cells on a local Ray with 2 workers equal a serial loop over run_cell, exactly (the 24-cell grid's equality is
+    bench_sweep.py's)
+- doc: docs/performance.md
+  quote: '`hexa sweep touch --workers 2`, local Ray | 711.8 s (1.89x; goal >= 1.8x)'
+  command: python bench/bench_sweep.py

@@ -205,30 +205,17 @@ def _run_touch(args: argparse.Namespace) -> int:
     import tempfile
     from dataclasses import asdict
 
-    from hexa_sim.environment import Environment
+    from ..experiments.touch_task import TASK_OPTIONS, run_touch, touch_task
 
-    from ..experiments.touch_task import TouchTask, below_tool, run_touch
-
-    if args.iterations < 1:
-        print(f"hexa experiment touch: --iterations must be >= 1, got {args.iterations}", file=sys.stderr)
-        return 2
     if args.bag is not None and not args.graph:
         print("hexa experiment touch: --bag needs --graph", file=sys.stderr)
         return 2
-    obstacle = dict(kind=args.environment, slope=args.slope, direction=args.direction, stiffness=args.stiffness,
-                    damping=args.damping)
     try:
-        if args.depth is not None:
-            env = below_tool(args.depth, **obstacle)
-        else:
-            env = Environment(height=TouchTask().environment.height if args.height is None else args.height,
-                              **obstacle)
-        task = TouchTask(environment=env, force_desired=args.force_desired, law=args.law,
-                         iterations=args.iterations, initial=args.initial, approach=args.approach,
-                         force_path=args.force_path)
+        task = touch_task(**{name: getattr(args, name) for name in TASK_OPTIONS})
     except ValueError as err:
         print(f"hexa experiment touch: {err}", file=sys.stderr)
         return 2
+    env = task.environment
     print(f"obstacle: {env.kind} at {env.height:.5f} m, {env.stiffness:g} N/m; f_d = {task.force_desired} N, "
           f"{task.law} law from {task.initial:g}, {task.approach} approach, force path {task.force_path}")
     bar, tick = _progress_bar(task.iterations, "touch trials")
@@ -273,6 +260,19 @@ def _run_touch(args: argparse.Namespace) -> int:
 FT_CHOICES = ("udp", "serial", "board")
 FT_HELP = ("with --graph hw: how the F/T sensor's readings come: the emulated Compute Box over UDP (default), the "
            "emulated DAQ over a serial port, or the board's FeedbackFt frames")
+
+
+def add_robot_options(parser: argparse.ArgumentParser) -> None:
+    """The robot variant's options (hexa_control.experiments.contact_experiment.RobotVariant)."""
+    robot = parser.add_argument_group("the robot (the controller is not told)")
+    robot.add_argument("--motor-spread", type=float, default=0.0,
+                       help="relative 1-sigma spread of the motors' a and c (default 0: Table 1's)")
+    robot.add_argument("--friction-torque", type=float, default=-1.0,
+                       help="the gearboxes' friction [N m] (default -1: motors.yaml's)")
+    robot.add_argument("--backlash", type=float, default=-1.0,
+                       help="the gearboxes' play [rad] (default -1: motors.yaml's)")
+    robot.add_argument("--ft-noise-scale", type=float, default=1.0, help="F/T noise, times the data sheet's")
+    robot.add_argument("--seed", type=int, default=0, help="seed of the motor spread and the F/T noise")
 
 
 def register(sub) -> None:
@@ -342,6 +342,7 @@ def register(sub) -> None:
     touch.add_argument("--force-path", choices=FORCE_PATHS, default="motor",
                        help="'motor': the force loop on the motors' voltage, below the position loops (default; "
                             "needs --approach guarded); 'impedance': eq. 25 through the position loops (the paper's)")
+    add_robot_options(touch)
     touch.add_argument("--json", type=Path, help="write one record per iteration to this file (a JSON array)")
     touch.add_argument("--graph", nargs="?", const="sim", choices=("sim", "hw"),
                        help="also run it through the launched lockstep node graph ('sim', the default), judged from "

@@ -22,7 +22,7 @@ from scipy.spatial.transform import Rotation
 
 from hexa_description import load_geometry
 from hexa_kinematics import HexaKinematics
-from hexa_msgs_py.spec import to_values
+from hexa_msgs_py.spec import from_values, to_values
 from hexa_sim.environment import Environment
 from hexa_sim.plant_params import PlantParams
 
@@ -34,8 +34,8 @@ from ..impedance import ImpedanceParams, impedance_defaults
 from ..safety import SafetyParams
 from .closed_loop import ClosedLoop
 
-__all__ = ["TouchTrial", "ContactConfig", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters", "run_ilc",
-           "run_slope", "config_parameters", "slope_figures", "slope_config", "trial_run"]
+__all__ = ["TouchTrial", "RobotVariant", "ContactConfig", "TrialRun", "IlcRun", "SlopeRun", "contact_parameters",
+           "run_ilc", "run_slope", "config_parameters", "slope_figures", "slope_config", "trial_run"]
 
 SETTLE = 0.3  # [s] at home before the tare
 Z_FORCE = (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # the touch and the slope: z force-controlled, the rest position
@@ -88,6 +88,31 @@ class TouchTrial:
 
 
 @dataclass(frozen=True)
+class RobotVariant:
+    """How the simulated robot departs from hexa_description's, as the plant's parameters of these names say:
+    ``motor_spread`` the relative 1-sigma spread of the motors' a and c (Table 1's), the gearboxes'
+    ``friction_torque`` [N m] and ``backlash`` [rad] (-1: motors.yaml's), ``ft_noise_scale`` times the F/T data
+    sheet's noise, and ``seed`` (of the spread and the noise). The controller is not told: its gains are the
+    nominal robot's.
+    """
+
+    motor_spread: float = 0.0
+    friction_torque: float = -1.0
+    backlash: float = -1.0
+    ft_noise_scale: float = 1.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        from_values(PlantParams, self.values())   # the plant's ranges, at construction (ValueError)
+
+    def values(self) -> dict:
+        """The plant node's parameters of this variant."""
+        return {"motor_spread": float(self.motor_spread), "friction_torque": float(self.friction_torque),
+                "backlash": float(self.backlash), "ft_noise_scale": float(self.ft_noise_scale),
+                "seed": int(self.seed)}
+
+
+@dataclass(frozen=True)
 class ContactConfig:
     """Everything a contact run needs but the impedance: the trial, the obstacle and the supervisor's settings."""
 
@@ -99,15 +124,15 @@ class ContactConfig:
     supervisor: SupervisorParams = field(default_factory=SupervisorParams)
     approach: ApproachParams = field(default_factory=ApproachParams)
     force_loop: ForceLoopParams = field(default_factory=ForceLoopParams)
-    ft_noise_scale: float = 1.0
+    robot: RobotVariant = field(default_factory=RobotVariant)
 
 
 def config_parameters(setup: ContactConfig, impedance: ImpedanceParams, ilc: IlcParams) -> dict[str, dict]:
-    """The sim graph's parameters ({node: {name: value}}) of ``setup`` but its trials: the plant's obstacle and F/T
-    noise, the supervisor's impedance, learning, safety, approach and force loop (the motor path: the PIDs take its
+    """The sim graph's parameters ({node: {name: value}}) of ``setup`` but its trials: the plant's obstacle and robot
+    variant, the supervisor's impedance, learning, safety, approach and force loop (the motor path: the PIDs take its
     joint effort).
     """
-    plant = PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale}
+    plant = PlantParams.environment_values(setup.environment) | setup.robot.values()
     params = {"hexa_plant": plant,
               "hexa_supervisor": (to_values(impedance) | to_values(ilc) | to_values(setup.safety)
                                   | to_values(setup.supervisor) | to_values(setup.approach)

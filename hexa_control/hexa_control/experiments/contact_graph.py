@@ -78,8 +78,14 @@ BAG_TOPICS = (names.FT_WRENCH, names.POSE_DESIRED, names.POSE_REFERENCE, names.P
 
 
 def emulator_arguments(setup: ContactConfig) -> list[str]:
-    """hexa_board_emulator's options for the robot of ``setup``: the PyBullet plant, its obstacle and F/T noise."""
-    values = PlantParams.environment_values(setup.environment) | {"ft_noise_scale": setup.ft_noise_scale}
+    """hexa_board_emulator's options for the robot of ``setup``: the PyBullet plant, its obstacle and robot variant
+    (ValueError for a seed other than 0: the emulator's --seed is its link faults').
+    """
+    robot = setup.robot.values()
+    if robot.pop("seed") != 0:
+        raise ValueError(f"the board emulator's plant has no seed option, got the robot variant's seed "
+                         f"{setup.robot.seed} (allowed: 0)")
+    values = PlantParams.environment_values(setup.environment) | robot
     return ["--plant", "pybullet"] + [a for k, v in values.items() for a in ("--" + k.replace("_", "-"), str(v))]
 
 

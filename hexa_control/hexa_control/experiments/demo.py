@@ -3,7 +3,8 @@ plant's experiments in-process (F/T tare, contact stiffness, the drift of a stop
 study (identification, tuning, the helix in each PID mode in-process and through the graph), the force-control
 study (the impedance learning of Table 4, unknown obstacles, the slope of Fig. 25) and learning trials through the
 graph recorded in a bag whose figures ``hexa report`` rebuilds; screenshots of the operator panel during a touch
-and the helix; then report/index.md with every table beside the paper's values and every figure.
+and the helix; the touch task on stiff obstacles and a small sweep of it on Ray (its map); then report/index.md with
+every table beside the paper's values and every figure.
 """
 from __future__ import annotations
 
@@ -47,6 +48,8 @@ from .report import (
     resample,
     save_image,
 )
+from .sweep import SweepFiles, run_sweep, sweep_cells
+from .sweep_report import plot_sweep, sweep_map
 from .touch_task import TouchResult, TouchTask, below_tool, run_touch, tool_at_rest
 
 GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the learning run through the graph
@@ -54,6 +57,9 @@ GRAPH_SET = ("normalised", 1.0)   # (law, B_d^1 = K_d^1 in paper units) of the l
 DEMO_TOUCH = ((0.003, {"stiffness": 50000.0}, "impedance"), (0.003, {"stiffness": 50000.0}, "motor"),
               (0.003, {"stiffness": 200000.0}, "motor"), (0.001, {"stiffness": 5000.0}, "motor"),
               (0.003, {"kind": "slope", "slope": 0.15, "stiffness": 5000.0}, "motor"))
+# the demo's sweep (hexa sweep touch's axes; 12 cells of DEMO_SWEEP_ITERATIONS: about 2 min on 2 cores)
+DEMO_SWEEP = {"stiffness": [1000.0, 5000.0, 50000.0], "depth": [0.001, 0.003], "motor_spread": [0.0, 0.1]}
+DEMO_SWEEP_ITERATIONS = 5
 
 
 def run_helix(report_dir: Path, start_delay: float = 2.5) -> tuple[float, float]:
@@ -159,7 +165,7 @@ def format_touch(result: TouchResult) -> str:
 
 
 def write_index(folder: Path, helix: tuple[float, float], position: dict, contact: dict, graph_trials: list,
-                differing: list[int], touch: list[tuple[float, TouchResult]], wall: float) -> Path:
+                differing: list[int], touch: list[tuple[float, TouchResult]], sweep: str, wall: float) -> Path:
     """report/index.md: the tables (ours beside the paper's) and the figures of this run."""
     study = position["study"]
     table3 = study.helix
@@ -178,7 +184,7 @@ def write_index(folder: Path, helix: tuple[float, float], position: dict, contac
                       if (folder / name).exists())
     figures = ["helix_tracking.png", "pybullet_plant.png", "pybullet_robot.png", "position_sysid.png",
                "position_steps.png", "position_helix.png", "ilc_force.png", "ilc_parameters.png", "slope.png",
-               "bag_contact.png", "touch.png"]
+               "bag_contact.png", "touch.png", "sweep_map.png"]
     text = f"""# hexa: the paper reproduced on the simulated robot
 
 Made by `make demo` in {wall / 60:.1f} min. Paper: B.-P. Huynh, C.-W. Wu, Y.-L. Kuo, Force/Position Hybrid Control
@@ -226,6 +232,9 @@ Per iteration, the force loop on 50 000 N/m:
 {format_touch(touch[1][1])}
 ```
 
+## A sweep of the touch task (`hexa sweep touch`, on Ray)
+{sweep}
+
 ## The operator panel (Fig. 13 in the browser)
 The sim graph with the obstacle and the impedance the graph's learning ended with, driven from the panel's page
 (headless Chromium): SET ZERO POINT, start learning, run the touch (3 s in: the dwell at the bottom), stop learning
@@ -238,6 +247,24 @@ once it has ended (the iteration row), run the helix (5 s in).
     path = folder / "index.md"
     path.write_text(text)
     return path
+
+
+def run_demo_sweep(report: Path) -> str:
+    """DEMO_SWEEP from scratch on a local Ray, its map at report/sweep_map.png; its description and table (markdown)."""
+    files = SweepFiles(report / "sweep.parquet")
+    for path in (files.out, files.summary):
+        path.unlink(missing_ok=True)
+    shutil.rmtree(files.parts, ignore_errors=True)
+    cells = sweep_cells(DEMO_SWEEP, iterations=DEMO_SWEEP_ITERATIONS)
+    result = run_sweep(cells, files)
+    plot_sweep(report / "sweep_map.png", result["summary"])
+    axes = " ".join(f"--grid {k.replace('_', '-')}={','.join(f'{v:g}' for v in values)}"
+                    for k, values in DEMO_SWEEP.items())
+    return (f"`hexa sweep touch {axes} --iterations {DEMO_SWEEP_ITERATIONS} --out report/sweep.parquet`: "
+            f"{len(cells)} cells in {result['seconds']:.0f} s, {int(result['summary']['converged'].sum())} "
+            f"converged (all four goals of the touch held from an iteration to the last), "
+            f"{int(result['summary']['failed'].sum())} failed; `sweep_map.png` (`hexa report sweep "
+            f"report/sweep.parquet`):\n```\n{sweep_map(result['summary']).to_string(index=False)}\n```")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -290,7 +317,11 @@ def main(argv: list[str] | None = None) -> None:
     plot_touch(args.report / "touch.png", {"position-based impedance (the paper's path)": touch[0][1],
                                            "force loop at the motors": touch[1][1]})
     print(f"report: {(args.report / 'touch.png').resolve()}")
-    index = write_index(args.report, helix, position, contact, graph_trials, differing, touch,
+    print()
+    print("a sweep of the touch task on a local Ray (hexa sweep touch) ...", flush=True)
+    sweep = run_demo_sweep(args.report)
+    print(sweep)
+    index = write_index(args.report, helix, position, contact, graph_trials, differing, touch, sweep,
                         time.monotonic() - t0)
     print(f"report: {index.resolve()}  ({(time.monotonic() - t0) / 60:.1f} min)")
 

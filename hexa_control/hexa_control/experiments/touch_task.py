@@ -12,6 +12,7 @@ knock (the judging only: the controller never sees it); the F/T sensor's noise (
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -27,6 +28,7 @@ from .contact_experiment import (
     SETTLE,
     ContactConfig,
     IlcRun,
+    RobotVariant,
     TouchTrial,
     TrialRun,
     contact_parameters,
@@ -34,8 +36,8 @@ from .contact_experiment import (
     z_impedance,
 )
 
-__all__ = ["FINAL_WINDOW", "REST_WINDOW", "SHARE_WINDOW", "TouchTask", "TouchRecord", "TouchResult", "below_tool",
-           "tool_at_rest", "touch_record", "touch_config", "run_touch"]
+__all__ = ["FINAL_WINDOW", "REST_WINDOW", "SHARE_WINDOW", "TASK_OPTIONS", "TouchTask", "TouchRecord", "TouchGoals",
+           "TouchResult", "below_tool", "tool_at_rest", "touch_record", "touch_config", "touch_task", "run_touch"]
 
 FINAL_WINDOW = 0.5   # [s] at the end of a trial: the final force is F_z's mean over it (as the learning's)
 REST_WINDOW = TouchTrial().hold   # [s] at the start of a trial, at rest at home after the last touch
@@ -45,8 +47,8 @@ SHARE_WINDOW = 1.0   # [s] at the end of a trial: the contact share is judged ov
 @dataclass(frozen=True)
 class TouchTask:
     """The obstacle, f_d [N] (up on the plate), the learning law, the iterations, B_d^1 = K_d^1 in the paper's
-    units (N s/mm, N/mm), the force axis's approach (hexa_control.approach.APPROACH_MODES) and its force path
-    (hexa_control.force_loop.FORCE_PATHS: 'motor', below the position loops, by default).
+    units (N s/mm, N/mm), the force axis's approach (hexa_control.approach.APPROACH_MODES), its force path
+    (hexa_control.force_loop.FORCE_PATHS: 'motor', below the position loops, by default) and the robot it runs on.
     """
 
     environment: Environment = field(default_factory=lambda: Environment(kind="flat", height=-0.337))
@@ -56,6 +58,7 @@ class TouchTask:
     initial: float = 1.0
     approach: str = "guarded"
     force_path: str = "motor"
+    robot: RobotVariant = field(default_factory=RobotVariant)
 
     def __post_init__(self) -> None:
         if self.force_path == "motor" and self.approach != "guarded":
@@ -83,25 +86,64 @@ class TouchRecord:
     rest_error: float
 
 
-def tool_at_rest(kinematics: HexaKinematics | None = None) -> float:
-    """The height [m] in {O} of the tool's lowest point with the robot resting at home, measured on the plant
-    (free space, SETTLE s and as long again): the plate hangs below its reference by the gearboxes' play and the
-    loops' static error under gravity (about 1 mm).
+def tool_at_rest(kinematics: HexaKinematics | None = None, robot: RobotVariant | None = None) -> float:
+    """The height [m] in {O} of the tool's lowest point with ``robot`` (default: the nominal one) resting at home,
+    measured on the plant (free space, SETTLE s and as long again): the plate hangs below its reference by the
+    gearboxes' play and the loops' static error under gravity (about 1 mm).
     """
     kin = kinematics or HexaKinematics()
-    setup = ContactConfig(environment=Environment(kind="free"))
+    setup = ContactConfig(environment=Environment(kind="free"), robot=robot or RobotVariant())
     loop = ClosedLoop.of(contact_parameters(setup, z_impedance(kin, 1000.0, 1000.0), IlcParams(), 1))
     loop.run(2 * SETTLE)
     inertia = load_geometry().inertia
     return float(loop.plant.plate_pose()[2] + inertia.tool_offset[2] - inertia.tool_radius)
 
 
-def below_tool(depth: float, resting: float | None = None, **environment) -> Environment:
+@lru_cache(maxsize=64)
+def _resting(robot: RobotVariant) -> float:
+    return tool_at_rest(robot=robot)
+
+
+def below_tool(depth: float, resting: float | None = None, robot: RobotVariant | None = None,
+               **environment) -> Environment:
     """An obstacle whose surface (at x = y = 0) is ``depth`` [m] below the tool at rest (``resting``, default
-    :func:`tool_at_rest`); ``environment``: the Environment's other fields (kind flat by default).
+    :func:`tool_at_rest` of ``robot``, measured once per variant); ``environment``: the Environment's other fields
+    (kind flat by default).
     """
-    top = tool_at_rest() if resting is None else resting
+    top = _resting(robot or RobotVariant()) if resting is None else resting
     return Environment(**{"kind": "flat", **environment, "height": top - depth})
+
+
+# the task's options, as ``hexa experiment touch`` and ``hexa sweep touch`` name them (underscored) with their
+# defaults; height and depth: None (one of them places the obstacle; neither: TouchTask's default height)
+TASK_OPTIONS = {"environment": "flat", "height": None, "depth": None, "stiffness": 5000.0, "damping": 50.0,
+                "slope": 0.0, "direction": 0.0, "force_desired": 0.3, "law": "normalised", "iterations": 15,
+                "initial": 1.0, "approach": "guarded", "force_path": "motor", "motor_spread": 0.0,
+                "friction_torque": -1.0, "backlash": -1.0, "ft_noise_scale": 1.0, "seed": 0}
+
+
+def touch_task(**options) -> TouchTask:
+    """The task of ``options`` (TASK_OPTIONS' names; the others at their defaults). ValueError for an unknown
+    name, both a height and a depth, or a value its class refuses (naming the command line's option where one
+    applies).
+    """
+    unknown = sorted(set(options) - set(TASK_OPTIONS))
+    if unknown:
+        raise ValueError(f"unknown touch task options {unknown}; allowed: {sorted(TASK_OPTIONS)}")
+    o = TASK_OPTIONS | options
+    if o["height"] is not None and o["depth"] is not None:
+        raise ValueError(f"give the obstacle's height or its depth, not both (got {o['height']} and {o['depth']} m)")
+    if o["iterations"] < 1:
+        raise ValueError(f"--iterations must be >= 1, got {o['iterations']}")
+    robot = RobotVariant(**{k: o[k] for k in ("motor_spread", "friction_torque", "backlash", "ft_noise_scale",
+                                              "seed")})
+    obstacle = {k: o[k] for k in ("slope", "direction", "stiffness", "damping")} | {"kind": o["environment"]}
+    if o["depth"] is not None:
+        env = below_tool(o["depth"], robot=robot, **obstacle)
+    else:
+        env = Environment(height=TouchTask().environment.height if o["height"] is None else o["height"], **obstacle)
+    return TouchTask(environment=env, force_desired=o["force_desired"], law=o["law"], iterations=o["iterations"],
+                     initial=o["initial"], approach=o["approach"], force_path=o["force_path"], robot=robot)
 
 
 def touch_record(iteration: int, damping: float, stiffness: float, run: TrialRun) -> TouchRecord:
@@ -127,6 +169,29 @@ def touch_record(iteration: int, damping: float, stiffness: float, run: TrialRun
 
 
 @dataclass(frozen=True)
+class TouchGoals:
+    """The touch's four goals (issue 29's): the final force within ``final_tolerance`` [N] of f_d (or within
+    ``final_share`` of f_d, whichever is larger), the first contact's true peak at most ``peak`` [N], in contact at
+    least ``contact_share`` of the last second, and no contact lost after the first touch.
+    """
+
+    final_tolerance: float = 0.1
+    final_share: float = 0.05
+    peak: float = 1.0
+    contact_share: float = 0.95
+
+    NAMES = ("final", "peak", "contact", "losses")
+
+    def met(self, record: TouchRecord, force_desired: float) -> dict[str, bool]:
+        """{goal: met} of one iteration's ``record`` toward f_d = ``force_desired`` [N]."""
+        tolerance = max(self.final_tolerance, self.final_share * abs(force_desired))
+        return {"final": abs(record.final_force - force_desired) <= tolerance,
+                "peak": record.peak_force <= self.peak,
+                "contact": record.contact_share_final >= self.contact_share,
+                "losses": record.contact_losses == 0}
+
+
+@dataclass(frozen=True)
 class TouchResult:
     task: TouchTask
     records: list[TouchRecord]
@@ -137,9 +202,9 @@ class TouchResult:
 
 
 def touch_config(task: TouchTask) -> ContactConfig:
-    """The contact setup of the task: the touch trial, its obstacle, its approach and its force path."""
+    """The contact setup of the task: the touch trial, its obstacle, its approach, its force path and its robot."""
     return ContactConfig(environment=task.environment, approach=ApproachParams(approach=task.approach),
-                         force_loop=ForceLoopParams(force_path=task.force_path))
+                         force_loop=ForceLoopParams(force_path=task.force_path), robot=task.robot)
 
 
 def run_touch(task: TouchTask, progress=None, kinematics: HexaKinematics | None = None) -> TouchResult:
