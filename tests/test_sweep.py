@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from hexa_cli.main import build_parser
 from hexa_cli.main import main as hexa_main
 from hexa_control.experiments.contact_experiment import ContactConfig, RobotVariant, config_parameters
 from hexa_control.experiments.sweep import (
@@ -20,7 +21,7 @@ from hexa_control.experiments.sweep import (
     sweep_cells,
 )
 from hexa_control.experiments.sweep_report import sweep_map
-from hexa_control.experiments.touch_task import TouchGoals, TouchRecord, touch_task
+from hexa_control.experiments.touch_task import TASK_OPTIONS, TouchGoals, TouchRecord, touch_task
 from hexa_control.ilc import IlcParams
 from hexa_control.impedance import ImpedanceParams
 
@@ -187,3 +188,9 @@ def test_the_command_refuses_a_cell_its_task_refuses_before_any_runs(tmp_path, c
 def test_the_report_of_a_sweep_that_is_not_there_says_so(tmp_path, capsys):
     assert hexa_main(["report", "sweep", str(tmp_path / "none.parquet"), "--out", str(tmp_path)]) == 2
     assert "no sweep records at" in capsys.readouterr().err
+
+
+def test_the_touch_commands_defaults_are_the_tasks():
+    """The parser of hexa experiment touch repeats TASK_OPTIONS' defaults (it builds its help without the simulator)."""
+    args = build_parser().parse_args(["experiment", "touch"])
+    assert {name: getattr(args, name) for name in TASK_OPTIONS} == TASK_OPTIONS

@@ -114,12 +114,15 @@ def below_tool(depth: float, resting: float | None = None, robot: RobotVariant |
     return Environment(**{"kind": "flat", **environment, "height": top - depth})
 
 
-# the task's options, as ``hexa experiment touch`` and ``hexa sweep touch`` name them (underscored) with their
-# defaults; height and depth: None (one of them places the obstacle; neither: TouchTask's default height)
-TASK_OPTIONS = {"environment": "flat", "height": None, "depth": None, "stiffness": 5000.0, "damping": 50.0,
-                "slope": 0.0, "direction": 0.0, "force_desired": 0.3, "law": "normalised", "iterations": 15,
-                "initial": 1.0, "approach": "guarded", "force_path": "motor", "motor_spread": 0.0,
-                "friction_torque": -1.0, "backlash": -1.0, "ft_noise_scale": 1.0, "seed": 0}
+# the task's options, as ``hexa experiment touch`` and ``hexa sweep touch`` name them (underscored), with their
+# defaults: TouchTask's, its obstacle's and the nominal robot's; height and depth None (one of them places the
+# obstacle; neither: TouchTask's default height). The command's parser repeats them (it loads no simulator to
+# build its help): tests/test_sweep.py checks that it does.
+TASK_OPTIONS = ({"environment": TouchTask().environment.kind, "height": None, "depth": None}
+                | {k: getattr(Environment(), k) for k in ("stiffness", "damping", "slope", "direction")}
+                | {k: getattr(TouchTask(), k) for k in ("force_desired", "law", "iterations", "initial", "approach",
+                                                        "force_path")}
+                | RobotVariant().values())
 
 
 def touch_task(**options) -> TouchTask:
