@@ -3326,3 +3326,7 @@
 - doc: docs/performance.md
   quote: '`hexa sweep touch --workers 2`, local Ray | 711.8 s (1.89x; goal >= 1.8x)'
   command: python bench/bench_sweep.py
+- doc: docs/sweep.md
+  quote: one that lacks some of the cells `FILE` holds is refused before it runs
+  test: tests/test_sweep.py::test_a_sweep_pointed_at_another_sweeps_file_is_refused_and_the_file_kept
+  bound: a 1-cell sweep pointed at a finished 2-cell file raises ValueError naming the foreign cell; the file's bytes unchanged

@@ -17,6 +17,7 @@ from hexa_control.experiments.sweep import (
     parse_grid,
     parse_range,
     run_cell,
+    run_sweep,
     summarise,
     sweep_cells,
 )
@@ -157,6 +158,18 @@ def test_a_resumed_sweep_runs_only_what_its_files_do_not_hold_and_writes_each_ce
     assert files.done() == {c.key for c in cells}
     files.add(rows(more[3], [True, True]))
     assert files.finish(more)["cell"].tolist() == [0, 1, 2, 3]
+
+
+def test_a_sweep_pointed_at_another_sweeps_file_is_refused_and_the_file_kept(tmp_path):
+    cells = sweep_cells({"stiffness": [1e3, 5e3]}, iterations=2)
+    files = SweepFiles(tmp_path / "s.parquet")
+    for c in cells:
+        files.add(rows(c, [True, True]))
+    files.finish(cells)
+    before = files.out.read_bytes()
+    with pytest.raises(ValueError, match=r"holds 1 cell\(s\) that are not in this sweep"):
+        run_sweep(cells[:1], files)
+    assert files.out.read_bytes() == before
 
 
 def test_a_cell_that_raises_is_one_failed_row_with_its_error():

@@ -38,8 +38,12 @@ def _run_touch(args: argparse.Namespace) -> int:
         bar.update(done - bar.n)
         bar.set_postfix(failed=failed)
 
-    with bar:
-        result = run_sweep(cells, files, args.workers, args.address, progress)
+    try:
+        with bar:
+            result = run_sweep(cells, files, args.workers, args.address, progress)
+    except ValueError as err:
+        print(f"hexa sweep touch: {err}", file=sys.stderr)
+        return 2
     summary = result["summary"]
     print(f"{len(cells)} cells: {result['ran']} run, {result['skipped']} already in {args.out}, "
           f"{int(summary['failed'].sum())} failed, {int(summary['converged'].sum())} converged; "

@@ -287,10 +287,15 @@ def run_sweep(cells: list[Cell], files: SweepFiles, workers: int | None = None, 
     this machine's cores), at most ``workers`` at once (None: as many as Ray has CPUs), each cell a task of one
     CPU; ``progress(done, failed)`` after each. A task whose worker dies is retried by Ray (up to 3 times on
     another); one that raises is a failed cell. Returns {'ran', 'skipped', 'failed', 'seconds', 'summary'}.
+    ValueError, before any runs, when ``files`` holds cells that are not among ``cells``.
     """
+    done = files.done()
+    foreign = done - {c.key for c in cells}
+    if foreign:   # rewritten with this sweep's cells, the file would lose them
+        raise ValueError(f"{files.out} holds {len(foreign)} cell(s) that are not in this sweep (another sweep's "
+                         "file?): give another --out, or the sweep that wrote it")
     import ray
 
-    done = files.done()
     todo = [c for c in cells if c.key not in done]
     start = time.perf_counter()
     failed, finished = 0, len(cells) - len(todo)
