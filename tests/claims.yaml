@@ -3261,9 +3261,9 @@
     records equal to a serial loop over run_cell
 - doc: docs/cli.md
   quote: the robot's options vary the simulated robot, not told to the controller
-  test: tests/test_sweep.py::test_the_robot_variant_reaches_the_plant_and_its_range_is_the_plants
-  bound: motor spread, friction, backlash, F/T noise scale and seed reach the plant node's parameters unchanged; a spread of
-    0.5 is refused with the plant's range [0.0, 0.3]
+  test: tests/test_sweep.py::test_the_robot_variant_reaches_the_plant_and_only_the_plant
+  bound: motor spread, friction, backlash, F/T noise scale and seed reach the plant's config; every other node's parameters equal
+    the nominal robot's; a spread of 0.5 is refused with the plant's range [0.0, 0.3]
 - doc: docs/sweep.md
   quote: An unknown axis, a value of the wrong type, a value given twice, `LO >= HI`
   test: tests/test_sweep.py::test_a_bad_axis_is_refused_saying_what_is_allowed
@@ -3278,7 +3278,7 @@
   bound: 2 x 3 grid x 2 samples x 2 repeats = 24 cells, repeat 0 on seed 7 and 1 on 8; the sample is the seed's (the same drawn
     again, another on seed 8), within its range
 - doc: docs/sweep.md
-  quote: A cell that raises is recorded as failed, with its error, and the sweep goes on.
+  quote: A cell that raises is recorded as failed, with its error, and the sweep goes on
   test: tests/test_sweep_ray.py::test_a_local_sweep_equals_the_serial_loop_bit_for_bit_and_goes_on_past_a_cell_that_raises
   bound: a 5-cell sweep on a local Ray with one cell the plant refuses (3 N/m) runs all 5, 1 failed with the plant's message; the
     other 4 cells' records equal a serial loop over run_cell, bit for bit
@@ -3293,10 +3293,10 @@
   bound: SIGKILLed (with its local Ray) after its first cell, the sweep run again runs only the others; every cell once; records
     equal to a serial loop over run_cell
 - doc: docs/sweep.md
-  quote: (a part written twice, by a retried task, is kept once)
+  quote: (a cell both in a part and in `FILE`, as a kill between writing `FILE` and removing the parts leaves it, is kept once)
   test: tests/test_sweep.py::test_a_resumed_sweep_runs_only_what_its_files_do_not_hold_and_writes_each_cell_once
-  bound: a cell's part written twice gives one row per iteration; the out file in the sweep's order; a sweep with one more cell
-    pointed at the finished file runs only the new one
+  bound: a cell held in a part and in the finished file gives one row per iteration; the out file in the sweep's order; a sweep
+    with one more cell pointed at the finished file runs only the new one
 - doc: docs/sweep.md
   quote: over repeats, the median iteration of those that converged
   test: tests/test_sweep.py::test_the_map_takes_the_median_iteration_over_the_repeats_that_converged
@@ -3330,3 +3330,15 @@
   quote: one that lacks some of the cells `FILE` holds is refused before it runs
   test: tests/test_sweep.py::test_a_sweep_pointed_at_another_sweeps_file_is_refused_and_the_file_kept
   bound: a 1-cell sweep pointed at a finished 2-cell file raises ValueError naming the foreign cell; the file's bytes unchanged
+- doc: docs/testing.md
+  quote: '`NUMBA_CPU_NAME=generic` moves these figures again (the obstacle''s finals 9.53, 5.48, 2.28, 1.76 N)'
+  command: NUMBA_CPU_NAME=generic HEXA_MEASURE=1 pytest -s -m "" tests/test_contact_slope_obstacle.py::test_learning_on_an_obstacle_it_is_not_told_of
+- doc: docs/testing.md
+  quote: 'Table 4''s paper-law final at iteration 40 was 1.191 N, against 0.369'
+  test: tests/test_contact_experiment.py::test_paper_law_from_the_simulation_set_reaches_the_papers_final_force
+  bound: on znver3 the final at iteration 40 within 10 % of 1.191 N (elsewhere of 0.369 N), <= 1.43 N from iteration 39 (34)
+- doc: docs/sweep.md
+  quote: one that still cannot be run is not recorded
+  test: tests/test_sweep_ray.py::test_a_cell_whose_worker_dies_past_its_retries_is_lost_not_recorded_and_run_by_the_next_run
+  bound: a cell whose worker exits on every attempt is lost (not failed, no part); run again, only it runs, and the records equal a
+    serial loop's

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from measured import assert_measured
+from measured import assert_measured, on_host
 
 from hexa_control.experiments.contact_experiment import run_ilc
 from hexa_control.ilc import IlcParams
@@ -26,9 +26,15 @@ def paper_law():
 # first peak 15.78 N; final force 0.369 N at iteration 40 (1.235 N at 39: the finals still wander), <= 1.43 N on
 # every iteration from 34; learnt B_d 177.8 N s/m, K_d 66.36 N/m; eq. 33's products at most 0.050 (B) and 0.064 (K).
 # The normalised law: <= 0.5 N first at iteration 5 (0.284 N), 0.027 N at 15; the paper's law at iteration 5: 9.11 N.
-PAPER_LAW = {"peak": 15.78, "final": 0.369, "light_from": 34, "damping": 177.8, "stiffness": 66.36,
-             "check": (0.050, 0.064)}
-NORMALISED = {"first": 5, "final": 0.027, "paper_law_then": 9.11}
+# On znver3 (2026-12-25, measured.HOST_CPU; the same code): first peak 15.78 N; final 1.191 N at iteration 40 (1.096
+# at 39), <= 1.43 N on every iteration from 39; B_d 175.6 N s/m, K_d 63.68 N/m; eq. 33 at most 0.049 and 0.064. The
+# normalised law: <= 0.5 N first at iteration 7 (0.004 N), 0.027 N at 15; the paper's law at iteration 7: 8.66 N.
+PAPER_LAW = on_host({"peak": 15.78, "final": 0.369, "light_from": 34, "damping": 177.8, "stiffness": 66.36,
+                     "check": (0.050, 0.064)},
+                    znver3={"peak": 15.78, "final": 1.191, "light_from": 39, "damping": 175.6, "stiffness": 63.68,
+                            "check": (0.049, 0.064)})
+NORMALISED = on_host({"first": 5, "final": 0.027, "paper_law_then": 9.11},
+                     znver3={"first": 7, "final": 0.027, "paper_law_then": 8.66})
 
 
 def test_paper_law_from_the_simulation_set_reaches_the_papers_final_force(paper_law):

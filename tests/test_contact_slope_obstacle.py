@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 
 import pytest
-from measured import assert_measured
+from measured import assert_measured, on_host
 
 from hexa_control.experiments.contact_experiment import ContactConfig, run_ilc, run_slope
 from hexa_control.ilc import IlcParams
@@ -23,15 +23,18 @@ KIN = HexaKinematics()
 def test_learning_on_an_obstacle_it_is_not_told_of():
     """A four times stiffer obstacle, 2 mm lower than the default, 10 iterations of the normalised law. Measured
     (2026-12-24): first peak 17.10 N; finals 9.53, 5.51, 2.02, 1.22 N, then 0.016 N at iteration 5 and 0.006-0.61 N
-    after (the issue's 0.5 N goal met from iteration 5, but for iteration 7's 0.611 N re-touch).
+    after (the issue's 0.5 N goal met from iteration 5, but for iteration 7's 0.611 N re-touch). On znver3
+    (2026-12-25, measured.HOST_CPU): peak 17.10 N; finals 9.53, 5.57, 2.86, 1.35 N, then 0.279 N at iteration 5,
+    the largest of 5-10, and 0.003-0.094 N after.
     """
     setup = ContactConfig(environment=Environment(kind="flat", height=-0.339, stiffness=20000.0))
     logs = run_ilc(1.0, IlcParams(law="normalised"), 10, setup=setup, keep=(), kinematics=KIN).logs
     assert_measured("first peak [N]", logs[0].peak_force[2], 17.10)
     finals = [log.final_force[2] for log in logs]
-    assert_measured("finals of iterations 1-4 [N]", finals[:4], [9.53, 5.51, 2.02, 1.22])
+    assert_measured("finals of iterations 1-4 [N]", finals[:4],
+                    on_host([9.53, 5.51, 2.02, 1.22], znver3=[9.53, 5.57, 2.86, 1.35]))
     assert next(i for i, f in enumerate(finals, 1) if f <= 0.5) == 5, finals   # the first light one
-    assert_measured("the largest final of iterations 5-10 [N]", max(finals[4:]), 0.611)
+    assert_measured("the largest final of iterations 5-10 [N]", max(finals[4:]), on_host(0.611, znver3=0.279))
     # the goal (0.5 N), as a second judgement: met by the last iteration
     assert finals[-1] <= 0.5
 

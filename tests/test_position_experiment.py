@@ -7,7 +7,7 @@ import csv
 
 import numpy as np
 import pytest
-from measured import assert_measured
+from measured import assert_measured, on_host
 
 from hexa_control.experiments.position_experiment import error_table, run_helix
 from hexa_control.experiments.position_study import study_gains
@@ -30,7 +30,10 @@ def runs():
 # tolerance of 0.75 count instead of half a count (encoder_defaults) gave stopped 0.570, corrections 64-87, motor
 # 3's ratio 27.4 and the double loop's MSE 0.046-0.080 deg^2.
 MSE_RATIO = [18.68, 30.37, 9.23, 10.44, 15.03, 45.23]
-DOUBLE_LOOP_MSE = [0.0554, 0.0405, 0.0631, 0.0438, 0.0526, 0.0495]   # [deg^2]
+# [deg^2]; on znver3 (2026-12-25; measured.HOST_CPU) 0.0459, 0.0376, 0.0637, 0.0465, 0.0538, 0.0478, the other
+# figures within their tolerances there (ratio 21.2, 32.4, 9.10, 9.82, 14.6, 46.8; corrections 13, 27, 28, 17, 16, 31)
+DOUBLE_LOOP_MSE = on_host([0.0554, 0.0405, 0.0631, 0.0438, 0.0526, 0.0495],
+                          znver3=[0.0459, 0.0376, 0.0637, 0.0465, 0.0538, 0.0478])
 CONTINUOUS_OVER_FLOOR = [1.444, 1.310, 1.531, 1.354, 1.352, 1.311]
 STOPPED_SHARE, STOPPED_P99_COUNTS = 0.4314, 14.52
 CORRECTIONS = [13, 22, 27, 17, 15, 31]

@@ -10,7 +10,7 @@ import pytest
 
 from hexa_cli.main import build_parser
 from hexa_cli.main import main as hexa_main
-from hexa_control.experiments.contact_experiment import ContactConfig, RobotVariant, config_parameters
+from hexa_control.experiments.contact_experiment import RobotVariant, config_parameters
 from hexa_control.experiments.sweep import (
     Cell,
     SweepFiles,
@@ -21,10 +21,12 @@ from hexa_control.experiments.sweep import (
     summarise,
     sweep_cells,
 )
-from hexa_control.experiments.sweep_report import sweep_map
-from hexa_control.experiments.touch_task import TASK_OPTIONS, TouchGoals, TouchRecord, touch_task
+from hexa_control.experiments.sweep_report import cell_label, plot_sweep, sweep_map
+from hexa_control.experiments.touch_task import TASK_OPTIONS, TouchGoals, TouchRecord, touch_config, touch_task
 from hexa_control.ilc import IlcParams
 from hexa_control.impedance import ImpedanceParams
+from hexa_msgs_py.spec import from_values
+from hexa_sim.plant_params import PlantParams
 
 
 def test_an_axis_is_an_option_of_the_touch_command_and_its_values_its_type():
@@ -71,6 +73,7 @@ def test_a_cells_key_is_its_task_and_seed_not_its_place_in_the_sweep():
     one = sweep_cells({"stiffness": [1e3, 5e3]})
     two = sweep_cells({"stiffness": [5e3, 1e3, 2e4]})
     assert one[1].key == two[0].key and one[0].key == two[1].key and one[1].index != two[0].index
+    assert sweep_cells({"stiffness": [1000]})[0].key == one[0].key      # 1000 and 1000.0: one stiffness
     assert sweep_cells({"stiffness": [1e3]}, iterations=14)[0].key != one[0].key
     assert sweep_cells({"stiffness": [1e3]}, seed=1)[0].key != one[0].key
 
@@ -80,6 +83,9 @@ def test_a_cells_key_is_its_task_and_seed_not_its_place_in_the_sweep():
     ({"grid": {"iterations": [1, 2]}}, "the iterations are --iterations"),
     ({"ranges": {"depth": (0.001, 0.002)}}, "needs --samples >= 1"),
     ({"repeats": 0}, "need --repeats >= 1"),
+    ({"grid": {"stifness": [1.0]}}, "unknown sweep axes"),
+    ({"grid": {"seed": [1, 2]}}, "unknown sweep axes"),
+    ({"grid": {"height": [-0.34]}, "ranges": {"depth": (0.001, 0.002)}, "samples": 1}, "height or its depth"),
 ])
 def test_a_sweep_that_cannot_be_made_is_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -145,7 +151,6 @@ def test_a_resumed_sweep_runs_only_what_its_files_do_not_hold_and_writes_each_ce
     files.add(rows(cells[2], [True, True]))
     files.add(rows(cells[0], [False, True]))
     assert files.done() == {cells[0].key, cells[2].key}
-    files.add(rows(cells[0], [False, True]))      # a cell written again (a retried task) is not duplicated
     files.add(rows(cells[1], [True, False]))
     summary = files.finish(cells)
     assert not files.parts.exists()
@@ -153,11 +158,15 @@ def test_a_resumed_sweep_runs_only_what_its_files_do_not_hold_and_writes_each_ce
     assert records[["cell", "iteration"]].values.tolist() == [[0, 1], [0, 2], [1, 1], [1, 2], [2, 1], [2, 2]]
     assert summary["key"].tolist() == [c.key for c in cells]
     assert pd.read_parquet(files.summary).equals(summary)
-    # a sweep with one more cell, resumed from the finished file: the new cell's part joins the three
+    # a sweep with one more cell, resumed from the finished file: the new cell's part joins the three; a part of a
+    # cell the file holds too (killed after the file was written, before the parts went) is kept once
     more = sweep_cells({"stiffness": [1e3, 5e3, 2e4, 5e4]}, iterations=2)
     assert files.done() == {c.key for c in cells}
     files.add(rows(more[3], [True, True]))
+    files.add(rows(cells[0], [False, True]))
     assert files.finish(more)["cell"].tolist() == [0, 1, 2, 3]
+    assert pd.read_parquet(files.out)[["cell", "iteration"]].values.tolist() == [
+        [k, i] for k in range(4) for i in (1, 2)]
 
 
 def test_a_sweep_pointed_at_another_sweeps_file_is_refused_and_the_file_kept(tmp_path):
@@ -178,11 +187,17 @@ def test_a_cell_that_raises_is_one_failed_row_with_its_error():
     assert not any(row[f"met_{g}"] for g in TouchGoals.NAMES) and np.isnan(row["peak_force"])
 
 
-def test_the_robot_variant_reaches_the_plant_and_its_range_is_the_plants():
+def test_the_robot_variant_reaches_the_plant_and_only_the_plant():
     task = touch_task(height=-0.337, motor_spread=0.1, friction_torque=0.2, backlash=0.0, ft_noise_scale=2.0, seed=5)
-    params = config_parameters(ContactConfig(robot=task.robot), ImpedanceParams(), IlcParams())["hexa_plant"]
-    assert {k: params[k] for k in ("motor_spread", "friction_torque", "backlash", "ft_noise_scale", "seed")} == {
-        "motor_spread": 0.1, "friction_torque": 0.2, "backlash": 0.0, "ft_noise_scale": 2.0, "seed": 5}
+    varied = config_parameters(touch_config(task), ImpedanceParams(), IlcParams())
+    nominal = config_parameters(touch_config(touch_task(height=-0.337)), ImpedanceParams(), IlcParams())
+    plant = from_values(PlantParams, varied["hexa_plant"]).plant_config()
+    assert (plant.motor_spread, plant.friction_torque, plant.backlash, plant.ft_noise_scale, plant.seed) == (
+        0.1, 0.2, 0.0, 2.0, 5)
+    assert from_values(PlantParams, nominal["hexa_plant"]).plant_config().friction_torque is None   # motors.yaml's
+    # the controller is not told: every node's parameters but the plant's are the nominal robot's
+    assert {n: v for n, v in varied.items() if n != "hexa_plant"} == {
+        n: v for n, v in nominal.items() if n != "hexa_plant"}
     with pytest.raises(ValueError, match=r"motor_spread = 0.5 is outside the allowed range \[0.0, 0.3\]"):
         RobotVariant(motor_spread=0.5)
     with pytest.raises(ValueError, match="unknown touch task options"):
@@ -198,9 +213,26 @@ def test_the_command_refuses_a_cell_its_task_refuses_before_any_runs(tmp_path, c
     assert "--workers must be >= 1" in capsys.readouterr().err
 
 
-def test_the_report_of_a_sweep_that_is_not_there_says_so(tmp_path, capsys):
+def test_the_report_of_a_sweep_that_is_not_there_says_so(tmp_path, capsys, monkeypatch):
     assert hexa_main(["report", "sweep", str(tmp_path / "none.parquet"), "--out", str(tmp_path)]) == 2
     assert "no sweep records at" in capsys.readouterr().err
+    monkeypatch.chdir(tmp_path)
+    assert hexa_main(["report", "sweep"]) == 2 and "needs the sweep's records" in capsys.readouterr().err
+
+
+def test_a_map_shows_failed_repeats_beside_the_others_figure(tmp_path):
+    cells = sweep_cells({"stiffness": [1e3, 5e3], "depth": [0.003]}, repeats=2, iterations=3)
+    records = pd.DataFrame(rows(cells[0], [True] * 3) + cells[1].failed("ValueError: no")
+                           + rows(cells[2], [False] * 3) + rows(cells[3], [True] * 3))
+    summary = summarise(records)
+    table = sweep_map(summary).set_index("stiffness")
+    assert table.loc[1e3, ["converged_at", "failed", "repeats"]].tolist() == [1.0, 1, 2]
+    assert cell_label("converged_at", 1.0, 1, 2) == "1\n1/2 failed"
+    assert cell_label("converged_at", np.nan, 2, 2) == "2/2 failed"
+    assert cell_label("final_force", 0.3121, 0, 1) == "0.31" and cell_label("converged_at", np.nan, 0, 1) == "not met"
+    plot_sweep(tmp_path / "map.png", summary)
+    with pytest.raises(ValueError, match="sweep the obstacle's depth"):
+        plot_sweep(tmp_path / "map.png", summary.assign(depth=np.nan))
 
 
 def test_the_touch_commands_defaults_are_the_tasks():

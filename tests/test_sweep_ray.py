@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from hexa_control.experiments import sweep as sweep_module
 from hexa_control.experiments.sweep import TIMING, Cell, SweepFiles, run_cell, run_sweep, sweep_cells
 
 pytestmark = pytest.mark.slow
@@ -87,6 +88,27 @@ def test_a_local_sweep_equals_the_serial_loop_bit_for_bit_and_goes_on_past_a_cel
     assert pd.read_parquet(files.out).equals(records)
 
 
+def test_a_cell_whose_worker_dies_past_its_retries_is_lost_not_recorded_and_run_by_the_next_run(tmp_path,
+                                                                                                monkeypatch):
+    cells = sweep_cells({"stiffness": [5000.0, 50000.0], "depth": [0.003]}, iterations=1)
+    deadly = cells[1].key
+
+    def dies_on_one(cell):   # a closure: Ray ships it by value, so its workers run it
+        if cell.key == deadly:
+            os._exit(1)      # the worker process dies, as on an out-of-memory kill
+        return sweep_module._ray_cell(cell)
+
+    files = SweepFiles(tmp_path / "s.parquet")
+    with monkeypatch.context() as patch:
+        patch.setattr(sweep_module, "_ray_cell", dies_on_one)
+        first = run_sweep(cells, files, workers=2)
+    assert list(first["lost"]) == [deadly] and first["failed"] == 0
+    assert files.done() == {cells[0].key}            # the lost cell is not recorded as done, nor as failed
+    again = run_sweep(cells, files, workers=2)
+    assert (again["ran"], again["skipped"], again["lost"]) == (1, 1, {})
+    assert_same(pd.read_parquet(files.out), serial(cells))
+
+
 def test_a_sweep_killed_mid_run_resumes_where_it_stopped_with_the_same_records(tmp_path):
     out = tmp_path / "s.parquet"
     files = SweepFiles(out)
@@ -154,7 +176,10 @@ def test_a_cluster_that_loses_its_second_node_mid_sweep_keeps_every_cell_once_an
         sweep = subprocess.Popen(sweep_command(out, "--address", address, "--workers", "2"),
                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wait_for_parts(files, 1, sweep)
-        kill_group(second)   # mid-sweep: its raylet and the worker running a cell
+        # mid-sweep: its raylet and the worker running a cell. Each node has one CPU and the sweep keeps two cells in
+        # flight, so the second node holds one from the start: the cell it began with if the head's was the first
+        # written, else the next, which the driver sends it as soon as its first returns (a cell takes about 4 s)
+        kill_group(second)
         killed_at = len(files.done())
         stdout, stderr = sweep.communicate(timeout=300)
         assert sweep.returncode == 0, stderr[-3000:]

@@ -205,13 +205,17 @@ def _run_touch(args: argparse.Namespace) -> int:
     import tempfile
     from dataclasses import asdict
 
-    from ..experiments.touch_task import TASK_OPTIONS, run_touch, touch_task
+    from ..experiments.touch_task import TASK_OPTIONS, run_touch, touch_config, touch_task
 
     if args.bag is not None and not args.graph:
         print("hexa experiment touch: --bag needs --graph", file=sys.stderr)
         return 2
     try:
         task = touch_task(**{name: getattr(args, name) for name in TASK_OPTIONS})
+        if args.graph == "hw":   # the board emulator's plant, before the learning in process runs
+            from ..experiments.contact_graph import emulator_arguments
+
+            emulator_arguments(touch_config(task))
     except ValueError as err:
         print(f"hexa experiment touch: {err}", file=sys.stderr)
         return 2

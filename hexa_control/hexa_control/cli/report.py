@@ -12,6 +12,9 @@ from pathlib import Path
 def _run(args: argparse.Namespace) -> int:
     if str(args.bag) == "sweep" and args.file is not None:
         return _run_sweep(args.file, args.out)
+    if str(args.bag) == "sweep" and not args.bag.exists():
+        print("hexa report sweep: needs the sweep's records: hexa report sweep FILE", file=sys.stderr)
+        return 2
     if args.file is not None:
         print(f"hexa report: one bag, or 'sweep FILE'; got {args.bag} and {args.file}", file=sys.stderr)
         return 2

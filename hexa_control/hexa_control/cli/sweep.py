@@ -22,21 +22,25 @@ def _run_touch(args: argparse.Namespace) -> int:
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
         cells = sweep_cells(grid, ranges, args.samples, args.seed, args.repeats, args.iterations)
-        # each cell's task is built before any runs: a value the task refuses stops the sweep here, not in a worker
+        # each cell's task is built before any runs (the tool's rest, which a depth is measured from, once per robot
+        # variant): a value the task refuses stops the sweep here, not in a worker
         from ..experiments.touch_task import touch_task
 
-        for options in {tuple(o for o in c.options if o[0] != "depth") for c in cells}:
-            touch_task(**dict(options))
+        for c in cells:
+            touch_task(**dict(c.options), seed=c.seed)
     except ValueError as err:
         print(f"hexa sweep touch: {err}", file=sys.stderr)
         return 2
     files = SweepFiles(args.out)
-    bar = tqdm(total=len(cells), desc="cells", unit="cell")
-    bar.update(len(files.done() & {c.key for c in cells}))
+    held = files.read()
+    held = held[held["key"].isin({c.key for c in cells})].drop_duplicates("key") if held is not None else None
+    failed_before = int((held["error"] != "").sum()) if held is not None else 0
+    bar = tqdm(total=len(cells), initial=0 if held is None else len(held), desc="cells", unit="cell")
+    bar.set_postfix(failed=failed_before)
 
     def progress(done: int, failed: int) -> None:
         bar.update(done - bar.n)
-        bar.set_postfix(failed=failed)
+        bar.set_postfix(failed=failed_before + failed)
 
     try:
         with bar:
@@ -49,6 +53,11 @@ def _run_touch(args: argparse.Namespace) -> int:
           f"{int(summary['failed'].sum())} failed, {int(summary['converged'].sum())} converged; "
           f"{result['seconds']:.1f} s")
     print(f"records: {args.out.resolve()}\nsummary: {files.summary.resolve()}")
+    if result["lost"]:
+        print(f"hexa sweep touch: {len(result['lost'])} cell(s) could not be run (Ray lost their worker or node past "
+              f"its retries; the first: {next(iter(result['lost'].values()))}); run the same command again to run "
+              "them", file=sys.stderr)
+        return 1
     return 0
 
 

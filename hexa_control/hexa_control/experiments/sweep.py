@@ -48,12 +48,14 @@ def _option(axis: str) -> str:
     return AXES[axis]
 
 
-def _value(option: str, text: str):
-    """``text`` in the type of the touch task's option (a float where its default is None or a number)."""
+def _value(option: str, text):
+    """``text`` (or a value) in the type of the touch task's option (a float where its default is None or a
+    number): 5000 and 5000.0 are one value, and one key.
+    """
     default = TASK_OPTIONS[option]
     try:
         if isinstance(default, str):
-            return text
+            return str(text)
         if isinstance(default, int) and not isinstance(default, bool):
             return int(text)
         return float(text)
@@ -130,13 +132,19 @@ def sweep_cells(grid: dict[str, list] | None = None, ranges: dict[str, tuple[flo
     """The cells of a sweep: the product of the ``grid`` ({option: values}), times ``samples`` points drawn
     uniformly from ``ranges`` ({option: (lo, hi)}, numpy's default_rng(seed)), times ``repeats`` (repeat r on seed
     ``seed + r``), each ``iterations`` long (no axis at all: one cell of the defaults). ValueError for an axis
-    both a grid and a range, the iterations as an axis, a range without samples, or two cells of one key.
+    both a grid and a range, the iterations, the seed or an unknown name as an axis, both height and depth, a range
+    without samples, or two cells of one key.
     """
     grid, ranges = dict(grid or {}), dict(ranges or {})
     if set(grid) & set(ranges):
         raise ValueError(f"an axis is both a grid and a range: {sorted(set(grid) & set(ranges))}")
     if "iterations" in grid or "iterations" in ranges:
         raise ValueError("the iterations are --iterations, not an axis")
+    unknown = sorted((set(grid) | set(ranges)) - set(AXES.values()))
+    if unknown:
+        raise ValueError(f"unknown sweep axes {unknown}; allowed: {sorted(AXES.values())}")
+    if {"height", "depth"} <= set(grid) | set(ranges):
+        raise ValueError("sweep the obstacle's height or its depth, not both")
     if ranges and samples < 1:
         raise ValueError(f"--random needs --samples >= 1, got {samples}")
     if repeats < 1 or iterations < 1:
@@ -144,6 +152,7 @@ def sweep_cells(grid: dict[str, list] | None = None, ranges: dict[str, tuple[flo
     rng = np.random.default_rng(seed)
     drawn = [{name: float(rng.uniform(lo, hi)) for name, (lo, hi) in sorted(ranges.items())}
              for _ in range(samples)] if ranges else [{}]
+    grid = {name: [_value(name, v) for v in values] for name, values in grid.items()}
     names = list(grid)
     cells = []
     for point in itertools.product(*(grid[n] for n in names)):
@@ -265,9 +274,14 @@ class SweepFiles:
         """Write the records of ``cells`` (in the sweep's order, each with its place in it) and their summary;
         the parts go. Returns the summary.
         """
+        import pandas as pd
+
         records = self.read()
-        order = {c.key: c.index for c in cells}
-        records = records[records["key"].isin(order)].assign(cell=lambda d: d["key"].map(order))
+        if records is None:   # no cell was run (each one lost)
+            return pd.DataFrame(columns=["cell", "key", "failed", "converged"])
+        order, repeat = {c.key: c.index for c in cells}, {c.key: c.repeat for c in cells}
+        records = records[records["key"].isin(order)].assign(cell=lambda d: d["key"].map(order),
+                                                             repeat=lambda d: d["key"].map(repeat))
         records = records.sort_values(["cell", "iteration"]).reset_index(drop=True)
         summary = summarise(records)
         for frame, path in ((records, self.out), (summary, self.summary)):
@@ -285,9 +299,11 @@ def run_sweep(cells: list[Cell], files: SweepFiles, workers: int | None = None, 
               progress=None) -> dict:
     """Run the ``cells`` that ``files`` does not hold on Ray (``address``: a cluster's; None: a local instance on
     this machine's cores), at most ``workers`` at once (None: as many as Ray has CPUs), each cell a task of one
-    CPU; ``progress(done, failed)`` after each. A task whose worker dies is retried by Ray (up to 3 times on
-    another); one that raises is a failed cell. Returns {'ran', 'skipped', 'failed', 'seconds', 'summary'}.
-    ValueError, before any runs, when ``files`` holds cells that are not among ``cells``.
+    CPU; ``progress(done, failed)`` after each. A cell that raises is a failed cell (kept: run again, the sweep
+    does not redo it). A task whose worker or node dies is retried by Ray (up to 3 times, on any node); one that
+    still cannot be run is ``lost``: {key: Ray's error}, not written, so that the sweep run again runs it. Returns
+    {'ran', 'skipped', 'failed', 'lost', 'seconds', 'summary'}. ValueError, before any runs, when ``files`` holds
+    cells that are not among ``cells``.
     """
     done = files.done()
     foreign = done - {c.key for c in cells}
@@ -298,7 +314,7 @@ def run_sweep(cells: list[Cell], files: SweepFiles, workers: int | None = None, 
 
     todo = [c for c in cells if c.key not in done]
     start = time.perf_counter()
-    failed, finished = 0, len(cells) - len(todo)
+    failed, finished, lost = 0, len(cells) - len(todo), {}
     if todo:
         # "local": a new instance even where `ray start` left a cluster this machine's ray.init() would join
         ray.init(address=address or "local", include_dashboard=False, log_to_driver=False, configure_logging=False,
@@ -313,17 +329,18 @@ def run_sweep(cells: list[Cell], files: SweepFiles, workers: int | None = None, 
                     pending[task.remote(cell)] = cell
                 ready, _ = ray.wait(list(pending), num_returns=1)
                 cell = pending.pop(ready[0])
+                finished += 1
                 try:
                     rows = ray.get(ready[0])
-                except Exception as exc:   # the task could not be run (its retries spent): a failed cell
-                    rows = cell.failed(f"{type(exc).__name__}: {exc}".strip())
-                failed += bool(rows[0]["error"])
-                finished += 1
-                files.add(rows)
+                except Exception as exc:   # run_cell raises nothing: Ray could not run it (worker or node lost)
+                    lost[cell.key] = f"{type(exc).__name__}: {exc}".strip()
+                else:
+                    failed += bool(rows[0]["error"])
+                    files.add(rows)
                 if progress is not None:
-                    progress(finished, failed)
+                    progress(finished, failed + len(lost))
         finally:
             ray.shutdown()
     summary = files.finish(cells)
-    return {"ran": len(todo), "skipped": len(cells) - len(todo), "failed": failed,
+    return {"ran": len(todo), "skipped": len(cells) - len(todo), "failed": failed, "lost": lost,
             "seconds": time.perf_counter() - start, "summary": summary}

@@ -18,16 +18,18 @@ from matplotlib.colors import Normalize, TwoSlopeNorm  # noqa: E402
 from .sweep import SweepFiles, summarise  # noqa: E402
 from .touch_task import TASK_OPTIONS  # noqa: E402
 
-__all__ = ["MAP_AXES", "read_summary", "sweep_map", "plot_sweep"]
+__all__ = ["MAP_AXES", "read_summary", "sweep_map", "cell_label", "plot_sweep"]
 
 MAP_AXES = ("stiffness", "depth")   # the maps' rows and columns
 
 
 def read_summary(path: Path) -> pd.DataFrame:
-    """The per-cell summary of the sweep whose records are ``path`` (its .summary.parquet, or made from the
-    records when that is missing). FileNotFoundError naming the file.
+    """The per-cell summary of the sweep whose records are ``path``: its .summary.parquet, or made from the records
+    when that is missing or parts of an unfinished run lie beside it. FileNotFoundError naming the file.
     """
     files = SweepFiles(Path(path))
+    if files.parts.is_dir():   # a sweep stopped or running: its summary, if any, is older than its parts
+        return summarise(files.read())
     if files.summary.exists():
         return pd.read_parquet(files.summary)
     if not files.out.exists():
@@ -53,10 +55,20 @@ def sweep_map(summary: pd.DataFrame) -> pd.DataFrame:
                        repeats=("cell", "size")).reset_index()
 
 
+def cell_label(name: str, value: float, failed: int, repeats: int) -> str:
+    """What a map's square says: its ``value`` of ``name`` (converged_at: an iteration; final_force: [N]; NaN:
+    "not met"), and how many of its ``repeats`` failed, if any (alone when all did).
+    """
+    text = "not met" if np.isnan(value) else f"{value:.0f}" if name == "converged_at" else f"{value:.2f}"
+    if failed == 0:
+        return text
+    return f"{failed:.0f}/{repeats:.0f} failed" if failed == repeats else f"{text}\n{failed:.0f}/{repeats:.0f} failed"
+
+
 def plot_sweep(path: Path, summary: pd.DataFrame) -> Path:
     """Heat maps of :func:`sweep_map`, saved as PNG at ``path``: a column per variant, the iterations to
-    convergence above and the final force below (white at f_d); a failed cell is hatched and marked, one that did
-    not converge says so.
+    convergence above and the final force below (white at f_d); a cell with failed repeats is hatched and says how
+    many of its repeats failed (beside the others' figure), one that did not converge says so.
     """
     if summary["depth"].isna().any():
         raise ValueError("the maps are over stiffness x depth: sweep the obstacle's depth (--grid depth=...), not "
@@ -74,7 +86,7 @@ def plot_sweep(path: Path, summary: pd.DataFrame) -> Path:
         label = ", ".join(f"{n.replace('_', ' ')} {v:g}" if isinstance(v, float) else f"{n.replace('_', ' ')} {v}"
                           for n, v in zip(variants, values, strict=True)) or "every cell"
         grid = {name: np.full((len(stiffness), len(depth)), np.nan) for name in ("converged_at", "final_force",
-                                                                              "failed", "converged")}
+                                                                              "failed", "converged", "repeats")}
         for _, row in group.iterrows():
             i, j = stiffness.index(row["stiffness"]), depth.index(row["depth"])
             for name in grid:
@@ -91,12 +103,8 @@ def plot_sweep(path: Path, summary: pd.DataFrame) -> Path:
                 for j in range(len(depth)):
                     if grid["failed"][i, j] > 0:
                         ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="xx", color="red"))
-                        text = "failed"
-                    elif np.isnan(grid[name][i, j]):
-                        text = "not met"
-                    else:
-                        text = f"{grid[name][i, j]:.0f}" if name == "converged_at" else f"{grid[name][i, j]:.2f}"
-                    ax.text(j, i, text, ha="center", va="center", fontsize=9, color="white",
+                    label = cell_label(name, grid[name][i, j], grid["failed"][i, j], grid["repeats"][i, j])
+                    ax.text(j, i, label, ha="center", va="center", fontsize=9, color="white",
                             path_effects=[patheffects.withStroke(linewidth=2, foreground="black")])
             ax.set_xticks(range(len(depth)), [f"{d * 1e3:g}" for d in depth])
             ax.set_yticks(range(len(stiffness)), [f"{k:g}" for k in stiffness])
