@@ -9,14 +9,21 @@ from __future__ import annotations
 import importlib
 import sys
 
-import rclpy
-from rclpy.signals import SignalHandlerOptions
+from hexa_msgs_py import stop
 
-from hexa_cli.graph import load_graph, resolve_entry_point
-from hexa_msgs_py import shared, stop
-from hexa_msgs_py.node import spin_until_signal
+# first, as hexa_cli.entry: a SIGINT during the imports below (rclpy, the node runner: seconds on a loaded host) ends
+# the container at once, cleanly (exit 0); Python's handler had killed it with a KeyboardInterrupt traceback (exit
+# -2), which a clean clone's `hexa launch sim --duration 1` test caught
+stop.install(immediate=True)
 
-from .launch import parse_overrides
+import rclpy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+
+from hexa_cli.graph import load_graph, resolve_entry_point  # noqa: E402
+from hexa_msgs_py import shared  # noqa: E402
+from hexa_msgs_py.node import spin_until_signal  # noqa: E402
+
+from .launch import parse_overrides  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
